@@ -1,7 +1,9 @@
 """sb3-hgail: learning compound tasks from unsegmented demonstrations as a Stable-Baselines3 algorithm."""
 
 from sb3_hgail.envs import register_envs
+from sb3_hgail.hgail import HierGAIL, TaskTransitionVecEnv
 
 register_envs()
 
 __version__ = "0.1.0"
+__all__ = ["HierGAIL", "TaskTransitionVecEnv", "__version__"]

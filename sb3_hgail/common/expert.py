@@ -1,0 +1,53 @@
+"""Demonstrations as flat arrays of (state, action) pairs with their episode boundaries."""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnv
+
+
+class ExpertData(NamedTuple):
+    """Every step of every demonstration; ``episode_starts[i]`` is True where an episode begins."""
+
+    observations: np.ndarray
+    actions: np.ndarray
+    episode_starts: np.ndarray
+
+
+def env_id_of(env: Any) -> str | None:
+    """The registered id of an env given as an id, an env or a VecEnv, or None if it has none."""
+    if isinstance(env, str):
+        return env
+    if isinstance(env, VecEnv):
+        spec = env.get_attr("spec", [0])[0]
+    elif isinstance(env, gym.Env):
+        spec = env.spec
+    else:
+        spec = None
+    return None if spec is None else spec.id
+
+
+def expert_data(
+    demonstrations: Any, env_id: str | None, observation_space: spaces.Space, action_space: spaces.Space
+) -> ExpertData:
+    """
+    Load and check ``demonstrations`` (a path, an env id, imitation trajectories, or None for the bundled
+    demonstrations of ``env_id``) against the env's spaces, and flatten them.
+    """
+    from sb3_hgail.demos import load
+
+    if demonstrations is None and env_id is None:
+        raise ValueError("the env has no registered id, so there are no bundled demonstrations for it: pass demonstrations=")
+    trajectories = load(demonstrations, env_id, observation_space=observation_space, action_space=action_space)
+    observations = np.concatenate([np.asarray(t.obs)[:-1] for t in trajectories]).astype(np.float32)
+    actions = np.concatenate([np.asarray(t.acts) for t in trajectories])
+    starts = np.concatenate([np.arange(len(t.acts)) == 0 for t in trajectories])
+    if isinstance(action_space, spaces.Discrete):
+        actions = actions.astype(np.int64).reshape(-1)
+    else:
+        actions = actions.astype(np.float32).reshape(len(actions), -1)
+    return ExpertData(observations.reshape(len(observations), -1), actions, starts)

@@ -1,0 +1,337 @@
+"""
+HierGAIL: GAIL with a task transition model over a continuous sub-task latent.
+
+Lee & Seo, "Learning Compound Tasks without Task-specific Knowledge via Imitation and Self-supervised
+Learning", ICML 2020. Phase 1 (eq. 3-4) trains D, Q and the policy with T fixed; phase 2 (eq. 5-7)
+trains T on demonstrations labelled by Q, under an information bottleneck with dual variable beta.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3 import PPO
+from stable_baselines3.common.base_class import maybe_make_env
+from stable_baselines3.common.buffers import RolloutBuffer
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
+from stable_baselines3.common.save_util import load_from_zip_file
+from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.utils import obs_as_tensor
+from stable_baselines3.common.vec_env import VecEnv
+
+from sb3_hgail.common.expert import ExpertData, env_id_of, expert_data
+from sb3_hgail.hgail.losses import (
+    discriminator_loss,
+    discriminator_reward,
+    importance_weights,
+    posterior_loss,
+    transition_loss,
+    update_beta,
+)
+from sb3_hgail.hgail.networks import Discriminator, Posterior, TaskTransitionModel, initial_latents, marginal
+from sb3_hgail.hgail.wrapper import TaskTransitionVecEnv
+
+SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
+
+
+class HierGAIL(PPO):
+    """
+    Hierarchical GAIL with a task transition model (Lee & Seo, ICML 2020), on top of SB3's PPO.
+
+    The policy pi(a_t | s_t, c_t) is PPO's, on the state with the latent appended; the env is wrapped in
+    :class:`TaskTransitionVecEnv`, which draws c_t ~ T(. | c_{t-1}, s_t). After each rollout the env
+    reward is replaced by r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t) before advantages
+    are computed; after each PPO update T is trained on the Q-labelled demonstrations.
+
+    :param policy: the policy model to use (``"MlpPolicy"``), as in PPO
+    :param env: the environment to learn from (an id registered with gymnasium, an env or a VecEnv)
+    :param demonstrations: a path, an env id or imitation trajectories; ``None`` takes the bundled
+        demonstrations of the env's id (see :func:`sb3_hgail.demos.load`)
+    :param latent_dim: size of the sub-task latent c_t (the paper: 1 for the toy cars, 4 for Fetch)
+    :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper) or ``"normal"``
+    :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward
+    :param kl_limit: I_c of eq. (6), the bound on E[KL(T || r)] (the information bottleneck)
+    :param beta_init: initial value of the dual variable beta
+    :param beta_lr: alpha_beta of eq. (7), the dual variable's step size
+    :param max_importance_weight: clip of the self-normalised importance weights w_t of eq. (3)
+    :param disc_lr: learning rate of the discriminator D
+    :param posterior_lr: learning rate of the posterior Q
+    :param transition_lr: learning rate of the task transition model T
+    :param disc_epochs: passes over each rollout to train D
+    :param posterior_epochs: passes over each rollout to train Q
+    :param transition_steps: full-batch gradient steps on T per iteration (phase 2)
+    :param aux_batch_size: minibatch size for D and Q
+    :param aux_net_arch: hidden layers of T, Q and D
+    :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": ActorCriticPolicy}
+    env: TaskTransitionVecEnv
+
+    def __init__(
+        self,
+        policy: str | type[ActorCriticPolicy],
+        env: GymEnv | str,
+        demonstrations: Any = None,
+        latent_dim: int = 1,
+        initial_latent: str = "uniform",
+        mi_coef: float = 0.1,
+        kl_limit: float = 1.0,
+        beta_init: float = 0.0,
+        beta_lr: float = 0.01,
+        max_importance_weight: float = 10.0,
+        disc_lr: float = 3e-4,
+        posterior_lr: float = 1e-3,
+        transition_lr: float = 1e-3,
+        disc_epochs: int = 1,
+        posterior_epochs: int = 2,
+        transition_steps: int = 20,
+        aux_batch_size: int = 256,
+        aux_net_arch: list[int] | None = None,
+        _init_setup_model: bool = True,
+        **kwargs: Any,
+    ):
+        if not isinstance(latent_dim, int | np.integer) or latent_dim < 1:
+            raise ValueError(f"latent_dim must be an integer >= 1, got {latent_dim!r}")
+        self.latent_dim = int(latent_dim)
+        self.initial_latent = initial_latent
+        env_id = env_id_of(env)
+        if env is not None and not isinstance(env, TaskTransitionVecEnv):
+            env = self.wrap_latent_env(env, self.latent_dim, initial_latent, kwargs.get("verbose", 0))
+        super().__init__(policy, env, _init_setup_model=False, **kwargs)
+        self.mi_coef = mi_coef
+        self.kl_limit = kl_limit
+        self.beta = beta_init
+        self.beta_lr = beta_lr
+        self.max_importance_weight = max_importance_weight
+        self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
+        self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
+        self.aux_batch_size = aux_batch_size
+        self.aux_net_arch = [64, 64] if aux_net_arch is None else list(aux_net_arch)
+        # On load, the demonstrations come back from the zip instead.
+        self.expert: ExpertData | None = None
+        if _init_setup_model:
+            self.expert = expert_data(demonstrations, env_id, self.state_space, self.action_space)
+            self._setup_model()
+
+    @staticmethod
+    def wrap_latent_env(env: GymEnv | str, latent_dim: int, initial_latent: str, verbose: int = 0) -> TaskTransitionVecEnv:
+        """Make ``env`` a VecEnv with ``Monitor`` as SB3 does, then wrap it in the task-transition wrapper."""
+        venv = PPO._wrap_env(maybe_make_env(env, verbose), verbose)
+        return TaskTransitionVecEnv(venv, latent_dim, initial_latent)
+
+    @property
+    def state_space(self) -> spaces.Box:
+        """The env's own observation space, without the latent."""
+        low, high = self.observation_space.low[: -self.latent_dim], self.observation_space.high[: -self.latent_dim]
+        return spaces.Box(low, high, dtype=np.float32)
+
+    def _setup_model(self) -> None:
+        super()._setup_model()
+        state_dim = self.state_space.shape[0]
+        self.transition = TaskTransitionModel(state_dim, self.latent_dim, self.aux_net_arch).to(self.device)
+        self.posterior = Posterior(state_dim, self.action_space, self.latent_dim, self.aux_net_arch).to(self.device)
+        self.discriminator = Discriminator(state_dim, self.action_space, self.aux_net_arch).to(self.device)
+        self.transition.optimizer = th.optim.Adam(self.transition.parameters(), lr=self.transition_lr)
+        self.posterior.optimizer = th.optim.Adam(self.posterior.parameters(), lr=self.posterior_lr)
+        self.discriminator.optimizer = th.optim.Adam(self.discriminator.parameters(), lr=self.disc_lr)
+        if self.env is not None:
+            self.env.transition = self.transition
+
+    def set_random_seed(self, seed: int | None = None) -> None:
+        super().set_random_seed(seed)
+        self.latent_rng = np.random.default_rng(seed)
+
+    def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
+        if not isinstance(env, TaskTransitionVecEnv):
+            env = self.wrap_latent_env(env, self.latent_dim, self.initial_latent, self.verbose)
+        super().set_env(env, force_reset)
+        env.transition = self.transition
+        env.seed(self.seed)
+
+    # Phase 1: D, Q and the learned reward, between the rollout and the PPO update.
+
+    def collect_rollouts(
+        self, env: VecEnv, callback: BaseCallback, rollout_buffer: RolloutBuffer, n_rollout_steps: int
+    ) -> bool:
+        self.env.previous_latents_history.clear()
+        if not super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps):
+            return False
+        rollout = self._rollout_data(rollout_buffer)
+        self._train_discriminator(rollout)
+        self._train_posterior(rollout)
+        # The wrapper reported a zero env reward, so the buffer holds only SB3's timeout bootstraps.
+        rollout_buffer.rewards += self._learned_reward(rollout).reshape(rollout_buffer.rewards.shape)
+        with th.no_grad():
+            last_values = self.policy.predict_values(obs_as_tensor(self._last_obs, self.device))
+        rollout_buffer.compute_returns_and_advantage(last_values, self._last_episode_starts)
+        return True
+
+    def _rollout_data(self, rollout_buffer: RolloutBuffer) -> dict[str, th.Tensor]:
+        """States, actions (clipped as the env received them), latents and previous latents of the rollout."""
+        observations = rollout_buffer.observations.reshape(-1, self.observation_space.shape[0])
+        actions = rollout_buffer.actions.reshape(len(observations), -1)
+        if isinstance(self.action_space, spaces.Box):
+            actions = np.clip(actions, self.action_space.low, self.action_space.high)
+        history = self.env.previous_latents_history
+        if len(history) != rollout_buffer.buffer_size:
+            raise RuntimeError(f"the wrapper saw {len(history)} steps in a rollout of {rollout_buffer.buffer_size}")
+        previous = np.stack(history)
+        as_tensor = lambda x: th.as_tensor(x, dtype=th.float32, device=self.device)  # noqa: E731
+        return {
+            "states": as_tensor(observations[:, : -self.latent_dim]),
+            "latents": as_tensor(observations[:, -self.latent_dim :]),
+            "actions": as_tensor(actions),
+            "previous_latents": as_tensor(previous.reshape(-1, self.latent_dim)),
+        }
+
+    def _expert_states(self) -> th.Tensor:
+        """Demonstration states, normalised like the agent's when the env is under ``VecNormalize``."""
+        states = self.expert.observations
+        vec_normalize = self.get_vec_normalize_env()
+        if vec_normalize is not None:
+            states = vec_normalize.normalize_obs(states)
+        return th.as_tensor(states, dtype=th.float32, device=self.device)
+
+    def _minibatches(self, n: int, epochs: int):
+        for _ in range(epochs):
+            order = th.randperm(n, device=self.device)
+            yield from order.split(self.aux_batch_size)
+
+    def _train_discriminator(self, rollout: dict[str, th.Tensor]) -> None:
+        expert_states = self._expert_states()
+        expert_actions = th.as_tensor(self.expert.actions, dtype=th.float32, device=self.device)
+        for batch in self._minibatches(len(rollout["states"]), self.disc_epochs):
+            expert = th.randint(len(expert_states), (len(batch),), device=self.device)
+            stats = discriminator_loss(
+                self.discriminator(expert_states[expert], expert_actions[expert]),
+                self.discriminator(rollout["states"][batch], rollout["actions"][batch]),
+            )
+            self.discriminator.optimizer.zero_grad()
+            stats.loss.backward()
+            self.discriminator.optimizer.step()
+        self.logger.record("train/disc_loss", stats.loss.item())
+        self.logger.record("train/disc_acc_expert", stats.acc_expert.item())
+        self.logger.record("train/disc_acc_gen", stats.acc_gen.item())
+
+    def _train_posterior(self, rollout: dict[str, th.Tensor]) -> None:
+        for batch in self._minibatches(len(rollout["states"]), self.posterior_epochs):
+            loss = posterior_loss(
+                self.posterior(rollout["states"][batch], rollout["actions"][batch]), rollout["latents"][batch]
+            )
+            self.posterior.optimizer.zero_grad()
+            loss.backward()
+            self.posterior.optimizer.step()
+        self.logger.record("train/posterior_loss", loss.item())
+        self.logger.record("train/posterior_log_likelihood", -loss.item())
+
+    @th.no_grad()
+    def _learned_reward(self, rollout: dict[str, th.Tensor]) -> np.ndarray:
+        """r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t), eq. (3)-(4)."""
+        states, actions, latents = rollout["states"], rollout["actions"], rollout["latents"]
+        reward_d = discriminator_reward(self.discriminator(states, actions))
+        log_q = self.posterior(states, actions).log_prob(latents)
+        log_t = self.transition(rollout["previous_latents"], states).log_prob(latents)
+        weights = importance_weights(
+            marginal(self.latent_dim, self.device).log_prob(latents), log_t, self.max_importance_weight
+        )
+        reward_mi = weights.weights * log_q
+        reward = reward_d + self.mi_coef * reward_mi
+        self.logger.record("rollout/learned_reward_mean", reward.mean().item())
+        self.logger.record("rollout/disc_reward_mean", reward_d.mean().item())
+        self.logger.record("rollout/mi_reward_mean", reward_mi.mean().item())
+        self.logger.record("train/importance_weight_mean", weights.weights.mean().item())
+        self.logger.record("train/importance_weight_max", weights.max_raw.item())
+        self.logger.record("train/importance_weight_clipped_share", weights.clipped_share.item())
+        return reward.cpu().numpy()
+
+    # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.
+
+    def train(self) -> None:
+        super().train()
+        self._train_transition()
+
+    def _transition_inputs(self) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+        """Demonstration states, their labels c_hat_t = mean of Q, and c_hat_{t-1} within each episode."""
+        states = self._expert_states()
+        with th.no_grad():
+            labels = self.posterior(states, th.as_tensor(self.expert.actions, device=self.device)).mean
+        previous = labels.roll(1, dims=0)
+        # The label before an episode's first step is a fresh c_{-1}, never the end of the episode before.
+        starts = th.as_tensor(self.expert.episode_starts, device=self.device)
+        fresh = initial_latents(int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng)
+        previous[starts] = th.as_tensor(fresh, device=self.device)
+        return states, labels, previous
+
+    def _train_transition(self) -> None:
+        states, labels, previous = self._transition_inputs()
+        r = marginal(self.latent_dim, self.device)
+        for _ in range(self.transition_steps):
+            stats = transition_loss(self.transition(previous, states), labels, r, self.beta, self.kl_limit)
+            self.transition.optimizer.zero_grad()
+            stats.loss.backward()
+            self.transition.optimizer.step()
+        self.beta = update_beta(self.beta, stats.kl.item(), self.kl_limit, self.beta_lr)
+        self.logger.record("train/transition_nll", stats.nll.item())
+        self.logger.record("train/transition_kl", stats.kl.item())
+        self.logger.record("train/beta", self.beta)
+        self.logger.record("train/I_c", self.kl_limit)
+
+    # Acting: the latent is the recurrent state, carried across calls as in sb3-contrib's RecurrentPPO.
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: np.ndarray | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """
+        Act on env observations s_t and return ``(actions, latents)``; pass the latents back as ``state``.
+
+        Observations that already carry a latent (from ``model.get_env()``) are acted on as they are.
+        """
+        observation = np.asarray(observation, dtype=np.float32)
+        full_dim, state_dim = self.observation_space.shape[0], self.state_space.shape[0]
+        if observation.shape[-1] == full_dim:
+            actions, _ = self.policy.predict(observation, deterministic=deterministic)
+            return actions, observation[..., -self.latent_dim :]
+        if observation.shape[-1] != state_dim:
+            raise ValueError(f"observation of shape {observation.shape} does not match the env's ({state_dim},)")
+        single = observation.ndim == 1
+        states = observation.reshape(-1, state_dim)
+        n = len(states)
+        if state is None:
+            previous = initial_latents(n, self.latent_dim, self.initial_latent, self.latent_rng, deterministic)
+        else:
+            previous = np.array(state, dtype=np.float32).reshape(n, self.latent_dim)
+        if episode_start is not None:
+            starts = np.asarray(episode_start, dtype=bool).reshape(n)
+            previous[starts] = initial_latents(
+                int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng, deterministic
+            )
+        latents = self.transition.next_latents(previous, states, deterministic, self.latent_rng)
+        actions, _ = self.policy.predict(np.concatenate([states, latents], axis=1), deterministic=deterministic)
+        return (actions[0], latents[0]) if single else (actions, latents)
+
+    # Save and load: the networks, their optimisers, beta and the demonstrations travel in the zip.
+
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        modules = ["policy", "transition", "posterior", "discriminator"]
+        return [name for module in modules for name in (module, f"{module}.optimizer")], []
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "latent_rng"]
+
+    @classmethod
+    def load(
+        cls: type[SelfHierGAIL], path, env: GymEnv | None = None, device: th.device | str = "auto", **kwargs
+    ) -> SelfHierGAIL:
+        if env is not None and not isinstance(env, TaskTransitionVecEnv):
+            data, _, _ = load_from_zip_file(path, device=device, custom_objects=kwargs.get("custom_objects"))
+            env = cls.wrap_latent_env(env, data["latent_dim"], data["initial_latent"], data.get("verbose", 0))
+        return super().load(path, env=env, device=device, **kwargs)

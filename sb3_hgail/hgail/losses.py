@@ -1,0 +1,74 @@
+"""The objectives of the paper, eq. (1)-(7), as plain functions of network outputs."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import torch as th
+from torch.distributions import Distribution, kl_divergence
+from torch.nn import functional as F
+
+
+class DiscriminatorStats(NamedTuple):
+    loss: th.Tensor
+    acc_expert: th.Tensor
+    acc_gen: th.Tensor
+
+
+def discriminator_loss(expert_logits: th.Tensor, gen_logits: th.Tensor) -> DiscriminatorStats:
+    """Binary cross-entropy of eq. (1): D says 1 for expert pairs, 0 for the agent's (logits expert-high)."""
+    loss = F.binary_cross_entropy_with_logits(expert_logits, th.ones_like(expert_logits)) + F.binary_cross_entropy_with_logits(
+        gen_logits, th.zeros_like(gen_logits)
+    )
+    return DiscriminatorStats(loss, (expert_logits > 0).float().mean(), (gen_logits < 0).float().mean())
+
+
+def discriminator_reward(logits: th.Tensor) -> th.Tensor:
+    """
+    r_D = log D - log(1 - D), which is the logit itself. It is negative where the agent looks unlike
+    the expert, so it does not pay the agent for making an episode last (the toy cars end at the goal).
+    """
+    return logits
+
+
+def posterior_loss(posterior: Distribution, latents: th.Tensor) -> th.Tensor:
+    """Minus log Q(c_t | s_t, a_t) on the agent's own (s_t, a_t, c_t): the posterior part of eq. (4)."""
+    return -posterior.log_prob(latents).mean()
+
+
+class ImportanceWeights(NamedTuple):
+    weights: th.Tensor
+    max_raw: th.Tensor
+    clipped_share: th.Tensor
+
+
+def importance_weights(log_marginal: th.Tensor, log_transition: th.Tensor, max_weight: float) -> ImportanceWeights:
+    """
+    w_t = r(c_t) / T(c_t | c_{t-1}, s_t) of eq. (3), self-normalised over the batch (mean one) and clipped
+    at ``max_weight``: raw density ratios of sharp Gaussians span many orders of magnitude.
+    """
+    log_w = log_marginal - log_transition
+    weights = th.softmax(log_w, dim=0) * len(log_w)
+    clipped = weights > max_weight
+    return ImportanceWeights(weights.clamp(max=max_weight), weights.max(), clipped.float().mean())
+
+
+class TransitionStats(NamedTuple):
+    loss: th.Tensor
+    nll: th.Tensor
+    kl: th.Tensor
+
+
+def transition_loss(transition: Distribution, labels: th.Tensor, marginal: Distribution, beta: float, kl_limit: float):
+    """
+    The Lagrangian of eq. (6)-(7): minus log T(c_hat_t | c_hat_{t-1}, s_t) on posterior-labelled demonstrations,
+    plus beta * (E[KL(T || r)] - I_c), the information bottleneck on I(c_t; s_t | c_{t-1}).
+    """
+    nll = -transition.log_prob(labels).mean()
+    kl = kl_divergence(transition, marginal).mean()
+    return TransitionStats(nll + beta * (kl - kl_limit), nll, kl)
+
+
+def update_beta(beta: float, kl: float, kl_limit: float, beta_lr: float) -> float:
+    """Dual gradient step of eq. (7): beta <- max(0, beta + alpha_beta * (KL - I_c))."""
+    return max(0.0, beta + beta_lr * (kl - kl_limit))

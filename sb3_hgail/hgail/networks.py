@@ -1,0 +1,135 @@
+"""The networks of the paper: the task transition model T, the posterior Q, the discriminator D and the marginal r."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.preprocessing import get_action_dim
+from torch import nn
+from torch.distributions import Independent, Normal
+
+# A floor on the std keeps the NLL of a label on the wrong side of a sub-task switch bounded; without it the
+# fit of T to labels that flip spikes by orders of magnitude.
+LOG_STD_MIN, LOG_STD_MAX = -2.0, 2.0
+INITIAL_LATENTS = ("uniform", "normal")
+
+
+def mlp(input_dim: int, output_dim: int, net_arch: list[int], activation_fn: type[nn.Module] = nn.Tanh) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    for size in net_arch:
+        layers += [nn.Linear(input_dim, size), activation_fn()]
+        input_dim = size
+    layers.append(nn.Linear(input_dim, output_dim))
+    return nn.Sequential(*layers)
+
+
+def encode_actions(actions: th.Tensor, action_space: spaces.Space) -> th.Tensor:
+    """Actions as network input: one-hot for ``Discrete``, flat floats for ``Box``."""
+    if isinstance(action_space, spaces.Discrete):
+        return nn.functional.one_hot(actions.long().reshape(-1), int(action_space.n)).float()
+    return actions.float().reshape(len(actions), -1)
+
+
+def action_input_dim(action_space: spaces.Space) -> int:
+    return int(action_space.n) if isinstance(action_space, spaces.Discrete) else get_action_dim(action_space)
+
+
+class GaussianHead(nn.Module):
+    """An MLP that outputs a diagonal Gaussian; its mean and log-std are both trained by the owner's optimiser."""
+
+    def __init__(self, input_dim: int, latent_dim: int, net_arch: list[int]):
+        super().__init__()
+        self.latent_dim = latent_dim
+        self.net = mlp(input_dim, 2 * latent_dim, net_arch)
+
+    def distribution(self, inputs: th.Tensor) -> Independent:
+        mean, log_std = self.net(inputs).chunk(2, dim=-1)
+        return Independent(Normal(mean, log_std.clamp(LOG_STD_MIN, LOG_STD_MAX).exp()), 1)
+
+
+class TaskTransitionModel(GaussianHead):
+    """
+    T(c_t | c_{t-1}, s_t): the task transition model, a diagonal Gaussian over the next sub-task latent.
+
+    :param observation_dim: size of the flat state s_t
+    :param latent_dim: size of the sub-task latent c_t
+    :param net_arch: hidden layer sizes
+    """
+
+    def __init__(self, observation_dim: int, latent_dim: int, net_arch: list[int]):
+        super().__init__(observation_dim + latent_dim, latent_dim, net_arch)
+
+    def forward(self, previous_latents: th.Tensor, observations: th.Tensor) -> Independent:
+        return self.distribution(th.cat([previous_latents, observations.float()], dim=-1))
+
+    @th.no_grad()
+    def next_latents(
+        self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
+    ) -> np.ndarray:
+        """Draw c_t ~ T(. | c_{t-1}, s_t) for a batch (its mean when ``deterministic``); numpy in and out."""
+        device = next(self.parameters()).device
+        dist = self(th.as_tensor(previous_latents, dtype=th.float32, device=device), th.as_tensor(observations, device=device))
+        mean = dist.mean.cpu().numpy()
+        if deterministic:
+            return mean
+        return mean + dist.stddev.cpu().numpy() * rng.standard_normal(mean.shape).astype(np.float32)
+
+
+class Posterior(GaussianHead):
+    """
+    Q(c_t | s_t, a_t): the posterior over the sub-task latent given a state and an action.
+
+    :param observation_dim: size of the flat state s_t
+    :param action_space: the env's action space (discrete actions are one-hot encoded)
+    :param latent_dim: size of the sub-task latent c_t
+    :param net_arch: hidden layer sizes
+    """
+
+    def __init__(self, observation_dim: int, action_space: spaces.Space, latent_dim: int, net_arch: list[int]):
+        super().__init__(observation_dim + action_input_dim(action_space), latent_dim, net_arch)
+        self.action_space = action_space
+
+    def forward(self, observations: th.Tensor, actions: th.Tensor) -> Independent:
+        return self.distribution(th.cat([observations.float(), encode_actions(actions, self.action_space)], dim=-1))
+
+
+class Discriminator(nn.Module):
+    """
+    D(s_t, a_t): the GAIL discriminator. ``forward`` returns logits, high for expert pairs.
+
+    :param observation_dim: size of the flat state s_t
+    :param action_space: the env's action space (discrete actions are one-hot encoded)
+    :param net_arch: hidden layer sizes
+    """
+
+    def __init__(self, observation_dim: int, action_space: spaces.Space, net_arch: list[int]):
+        super().__init__()
+        self.action_space = action_space
+        self.net = mlp(observation_dim + action_input_dim(action_space), 1, net_arch)
+
+    def forward(self, observations: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        inputs = th.cat([observations.float(), encode_actions(actions, self.action_space)], dim=-1)
+        return self.net(inputs).squeeze(-1)
+
+
+def marginal(latent_dim: int, device: th.device | str = "cpu") -> Independent:
+    """r(c_t): the marginal over sub-task latents, a standard normal as in the paper."""
+    zeros = th.zeros(latent_dim, device=device)
+    return Independent(Normal(zeros, th.ones_like(zeros)), 1)
+
+
+def initial_latents(
+    n: int, latent_dim: int, distribution: str, rng: np.random.Generator, deterministic: bool = False
+) -> np.ndarray:
+    """
+    c_{-1}, the latent before the first step of an episode: uniform on [-1, 1]^d (the paper) or N(0, I).
+    Both have mean zero, which is what deterministic acting starts from.
+    """
+    if deterministic:
+        return np.zeros((n, latent_dim), dtype=np.float32)
+    if distribution == "uniform":
+        return rng.uniform(-1.0, 1.0, size=(n, latent_dim)).astype(np.float32)
+    if distribution == "normal":
+        return rng.standard_normal((n, latent_dim)).astype(np.float32)
+    raise ValueError(f"initial_latent={distribution!r} is not supported; expected one of {INITIAL_LATENTS}")

@@ -1,0 +1,87 @@
+"""The environment wrapper that steps the task transition model T alongside the env."""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
+
+from sb3_hgail.hgail.networks import TaskTransitionModel, initial_latents
+
+
+def latent_observation_space(observation_space: spaces.Space, latent_dim: int) -> spaces.Box:
+    """The state space with ``latent_dim`` unbounded latent dimensions appended."""
+    if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
+        raise ValueError(f"HierGAIL needs a flat Box observation space, got {observation_space}")
+    low = np.concatenate([observation_space.low, np.full(latent_dim, -np.inf)]).astype(np.float32)
+    high = np.concatenate([observation_space.high, np.full(latent_dim, np.inf)]).astype(np.float32)
+    return spaces.Box(low, high, dtype=np.float32)
+
+
+class TaskTransitionVecEnv(VecEnvWrapper):
+    """
+    Draws the sub-task latent c_t ~ T(. | c_{t-1}, s_t) at every step and appends it to the observation.
+
+    Each env keeps its previous latent; at the start of an episode it is drawn afresh from the initial
+    latent distribution. The env reward is hidden from the learner (reported as ``0``, and kept in
+    ``info["env_reward"]``): HierGAIL's reward replaces it. Episode returns stay true in ``Monitor``.
+
+    ``previous_latents_history`` holds c_{t-1} of each step taken since it was last cleared, so that the
+    importance weights of the rollout can be computed without guessing the latent that opened an episode.
+
+    :param venv: the vectorized env (``VecNormalize`` goes inside this wrapper, so the latent is never normalised)
+    :param latent_dim: size of the sub-task latent
+    :param initial_latent: distribution of c_{-1}, ``"uniform"`` on [-1, 1]^d or ``"normal"``
+    :param deterministic: take T's mean instead of sampling
+    """
+
+    def __init__(self, venv: VecEnv, latent_dim: int, initial_latent: str = "uniform", deterministic: bool = False):
+        super().__init__(venv, observation_space=latent_observation_space(venv.observation_space, latent_dim))
+        initial_latents(1, latent_dim, initial_latent, np.random.default_rng())  # validates the name
+        self.latent_dim = latent_dim
+        self.initial_latent = initial_latent
+        self.deterministic = deterministic
+        self.transition: TaskTransitionModel | None = None
+        self.rng = np.random.default_rng()
+        self.latents = np.zeros((self.num_envs, latent_dim), dtype=np.float32)
+        self.previous_latents = np.zeros_like(self.latents)
+        self.previous_latents_history: list[np.ndarray] = []
+
+    def seed(self, seed: int | None = None):
+        self.rng = np.random.default_rng(seed)
+        return self.venv.seed(seed)
+
+    def _initial(self, n: int) -> np.ndarray:
+        return initial_latents(n, self.latent_dim, self.initial_latent, self.rng, self.deterministic)
+
+    def _next(self, previous_latents: np.ndarray, observations: np.ndarray) -> np.ndarray:
+        if self.transition is None:
+            raise RuntimeError("TaskTransitionVecEnv has no task transition model yet; HierGAIL attaches it")
+        return self.transition.next_latents(previous_latents, observations, self.deterministic, self.rng)
+
+    def reset(self) -> VecEnvObs:
+        observations = self.venv.reset()
+        self.previous_latents = self._initial(self.num_envs)
+        self.latents = self._next(self.previous_latents, observations)
+        return np.concatenate([observations, self.latents], axis=1)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self.previous_latents_history.append(self.previous_latents.copy())
+        self.venv.step_async(actions)
+
+    def step_wait(self) -> VecEnvStepReturn:
+        observations, rewards, dones, infos = self.venv.step_wait()
+        previous = self.latents.copy()
+        for info, reward in zip(infos, rewards, strict=True):
+            info["env_reward"] = float(reward)
+        for i in np.flatnonzero(dones):
+            terminal = infos[i].get("terminal_observation")
+            if terminal is not None:
+                # SB3 bootstraps timeouts from the value of the terminal observation, which needs its latent.
+                terminal_latent = self._next(previous[i : i + 1], terminal[None])[0]
+                infos[i]["terminal_observation"] = np.concatenate([terminal, terminal_latent])
+            previous[i] = self._initial(1)[0]
+        self.previous_latents = previous
+        self.latents = self._next(previous, observations)
+        return np.concatenate([observations, self.latents], axis=1), np.zeros_like(rewards), dones, infos

@@ -1,0 +1,216 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+from conftest import two_phase_push
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+from sb3_hgail import HierGAIL, TaskTransitionVecEnv
+from sb3_hgail.hgail.networks import TaskTransitionModel
+
+TINY = {
+    "n_steps": 64,
+    "batch_size": 32,
+    "n_epochs": 2,
+    "aux_net_arch": [16],
+    "aux_batch_size": 32,
+    "transition_steps": 2,
+    "policy_kwargs": {"net_arch": [16]},
+    "seed": 0,
+}
+
+
+def tiny_model(env="MountainToyCar-v1", demos=None, **kwargs):
+    return HierGAIL("MlpPolicy", env, demonstrations=demos, **{**TINY, **kwargs})
+
+
+def test_smoke_learn_discrete_toy_car(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos).learn(256)
+    assert model.num_timesteps == 256
+    assert model.observation_space.shape == (2,)
+
+
+def test_smoke_learn_continuous_toy_car_with_two_envs_and_vecnormalize(toy_car_continuous_demos):
+    env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=2, seed=0))
+    model = tiny_model(env, toy_car_continuous_demos, latent_dim=2).learn(256)
+    assert model.get_vec_normalize_env() is env
+    assert model.observation_space.shape == (3,)
+
+
+def test_smoke_learn_subproc_vec_env(toy_car_demos):
+    # The "module:" prefix makes each worker import sb3_hgail, which registers the env there too.
+    env = make_vec_env("sb3_hgail:MountainToyCar-v1", n_envs=2, seed=0, vec_env_cls=SubprocVecEnv)
+    tiny_model(env, toy_car_demos).learn(256)
+
+
+def test_smoke_learn_other_box_task():
+    """A Box-action task that is not a toy car, with demonstrations given in memory."""
+    from imitation.data.types import Trajectory
+
+    env = gym.make("Pendulum-v1")
+    rng = np.random.default_rng(0)
+    demos = [
+        Trajectory(
+            obs=rng.uniform(-1, 1, (21, 3)).astype(np.float32), acts=rng.uniform(-2, 2, (20, 1)), infos=None, terminal=True
+        )
+        for _ in range(3)
+    ]
+    tiny_model(env, demos).learn(128)
+
+
+def test_reward_replaces_env_reward(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos)
+    learned, learned_reward = [], model._learned_reward
+    model._learned_reward = lambda rollout: learned.append(learned_reward(rollout)) or learned[-1]
+    model.learn(64)  # one rollout, no episode ends: no timeout bootstrap in the buffer
+    buffer = model.rollout_buffer
+    assert not np.allclose(buffer.rewards, -1.0), "the env reward (-1 a step) must not reach PPO"
+    np.testing.assert_array_equal(buffer.rewards, learned[0].reshape(buffer.rewards.shape))
+    # The advantages are GAE of the learned reward: A_t = r_t + gamma V_t+1 - V_t + gamma lambda A_t+1.
+    r, v, a = buffer.rewards[:, 0], buffer.values[:, 0], buffer.advantages[:, 0]
+    expected = r[:-1] + model.gamma * v[1:] - v[:-1] + model.gamma * model.gae_lambda * a[1:]
+    np.testing.assert_allclose(a[:-1], expected, rtol=1e-4, atol=1e-5)
+
+
+LOGGED_KEYS = [
+    "train/disc_loss",
+    "train/disc_acc_expert",
+    "train/disc_acc_gen",
+    "train/posterior_loss",
+    "train/posterior_log_likelihood",
+    "train/transition_nll",
+    "train/transition_kl",
+    "train/beta",
+    "train/I_c",
+    "train/importance_weight_mean",
+    "train/importance_weight_max",
+    "train/importance_weight_clipped_share",
+    "train/policy_gradient_loss",
+    "rollout/learned_reward_mean",
+    "rollout/mi_reward_mean",
+    "rollout/disc_reward_mean",
+    "rollout/ep_rew_mean",
+]
+
+
+def test_logged_keys_and_true_episode_return(tmp_path, toy_car_demos):
+    import pandas as pd
+    from stable_baselines3.common.logger import configure
+
+    model = tiny_model(demos=toy_car_demos)
+    model.set_logger(configure(str(tmp_path), ["csv"]))
+    model.learn(512)
+    log = pd.read_csv(tmp_path / "progress.csv")
+    missing = [key for key in LOGGED_KEYS if key not in log.columns]
+    assert not missing, f"keys missing from the log: {missing}"
+    last = log.dropna(subset=["rollout/ep_rew_mean"]).iloc[-1]
+    # MountainToyCar pays -1 a step: the logged return is the env's own, not the learned reward.
+    assert last["rollout/ep_rew_mean"] == -last["rollout/ep_len_mean"]
+
+
+def test_latent_resets_at_episode_boundaries():
+    class Counter(TaskTransitionModel):
+        """c_t = c_{t-1} + 1: the latent counts the steps since the episode began."""
+
+        def next_latents(self, previous_latents, observations, deterministic, rng):
+            return previous_latents + 1
+
+    venv = DummyVecEnv([lambda: gym.make("MountainToyCar-v1", max_episode_steps=5)] * 2)
+    env = TaskTransitionVecEnv(venv, latent_dim=1, deterministic=True)
+    env.transition = Counter(1, 1, [4])
+    obs = env.reset()
+    np.testing.assert_array_equal(obs[:, -1], [1, 1])
+    for t in range(2, 12):
+        obs, rewards, dones, infos = env.step(np.array([1, 1]))
+        expected = (t - 1) % 5 + 1
+        np.testing.assert_array_equal(obs[:, -1], [expected, expected])
+        np.testing.assert_array_equal(rewards, [0.0, 0.0])
+        assert infos[0]["env_reward"] == -1.0
+        if dones[0]:
+            assert infos[0]["terminal_observation"].shape == (2,)
+            assert infos[0]["terminal_observation"][-1] == 6, "the terminal latent continues the old episode"
+    assert len(env.previous_latents_history) == 10
+
+
+def test_hand_written_transition_and_policy_solve_toy_car(toy_car_demos):
+    """The two-phase rule as T and the latent's sign as the push: the plumbing alone solves the task."""
+
+    class RuleTransition(TaskTransitionModel):
+        def next_latents(self, previous_latents, observations, deterministic, rng):
+            return np.array([[two_phase_push(float(x), float(c))] for x, c in zip(observations[:, 0], previous_latents[:, 0])])
+
+    model = tiny_model(demos=toy_car_demos)
+    model.transition = RuleTransition(1, 1, [4])
+    model.policy.predict = lambda obs, deterministic=False, **_: ((obs[:, -1] > 0).astype(int) * 2, None)
+    env = gym.make("MountainToyCar-v1")
+    rewards, lengths = evaluate_policy(model, env, n_eval_episodes=21, deterministic=True, return_episode_rewards=True)
+    assert max(lengths) < 400, f"every episode must reach the goal, got lengths {lengths}"
+
+
+def test_predict_carries_latent_and_resets_it(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos)
+    obs = np.array([[-0.5], [-0.45]], dtype=np.float32)
+    actions, latents = model.predict(obs, deterministic=True)
+    assert actions.shape == (2,) and latents.shape == (2, 1)
+    _, again = model.predict(obs, state=latents, episode_start=np.array([True, True]), deterministic=True)
+    np.testing.assert_allclose(again, latents, err_msg="a fresh episode starts from the same c_-1")
+    _, carried = model.predict(obs, state=latents + 5, episode_start=np.array([False, True]), deterministic=True)
+    assert not np.allclose(carried[0], latents[0]) and np.allclose(carried[1], latents[1])
+    action, latent = model.predict(obs[0], deterministic=True)
+    assert np.ndim(action) == 0 and latent.shape == (1,)
+    with pytest.raises(ValueError, match=r"observation of shape \(2, 3\)"):
+        model.predict(np.zeros((2, 3)))
+
+
+def all_parameters(model):
+    return {
+        f"{module}.{name}": p.detach().clone()
+        for module in ("policy", "transition", "posterior", "discriminator")
+        for name, p in getattr(model, module).state_dict().items()
+    }
+
+
+def test_save_load_round_trip(tmp_path, toy_car_demos):
+    model = tiny_model(demos=toy_car_demos).learn(128)
+    model.beta = 0.37
+    model.save(tmp_path / "model.zip")
+    loaded = HierGAIL.load(tmp_path / "model.zip", env=gym.make("MountainToyCar-v1"))
+    before, after = all_parameters(model), all_parameters(loaded)
+    assert before.keys() == after.keys()
+    for name in before:
+        th.testing.assert_close(before[name], after[name], msg=name)
+    assert loaded.beta == 0.37 and loaded.latent_dim == 1 and loaded.initial_latent == "uniform"
+    np.testing.assert_array_equal(loaded.expert.observations, model.expert.observations)
+    assert loaded.posterior.optimizer.state_dict()["state"], "optimiser state travels"
+    obs = np.linspace(-1.1, 0.4, 20, dtype=np.float32).reshape(-1, 1)
+    state_a = state_b = None
+    for _ in range(3):
+        a, state_a = model.predict(obs, state_a, deterministic=True)
+        b, state_b = loaded.predict(obs, state_b, deterministic=True)
+        np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(state_a, state_b)
+    loaded.learn(64, reset_num_timesteps=False)
+    assert loaded.num_timesteps == 192
+    assert HierGAIL.load(tmp_path / "model.zip").predict(obs, deterministic=True)[0].shape == (20,)
+
+
+def test_same_seed_same_result(toy_car_demos):
+    a = all_parameters(tiny_model(demos=toy_car_demos, seed=3).learn(128))
+    b = all_parameters(tiny_model(demos=toy_car_demos, seed=3).learn(128))
+    c = all_parameters(tiny_model(demos=toy_car_demos, seed=4).learn(128))
+    for name in a:
+        th.testing.assert_close(a[name], b[name], msg=name)
+    assert any(not th.equal(a[name], c[name]) for name in a)
+
+
+def test_bad_constructor_input(toy_car_demos, toy_car_continuous_demos):
+    with pytest.raises(ValueError, match="latent_dim must be an integer >= 1, got 0"):
+        tiny_model(demos=toy_car_demos, latent_dim=0)
+    with pytest.raises(ValueError, match="initial_latent='cauchy'"):
+        tiny_model(demos=toy_car_demos, initial_latent="cauchy")
+    with pytest.raises(ValueError, match="action"):
+        tiny_model("MountainToyCar-v1", toy_car_continuous_demos)
+    with pytest.raises(ValueError, match="CartPole-v1"):
+        tiny_model("CartPole-v1")
