@@ -33,7 +33,7 @@ def rule_demonstrations(env_id: str, n_episodes: int, seed: int = 0) -> list[Tra
         while not done:
             phase = two_phase_push(float(obs[0]), phase)
             action = np.array([phase], dtype=np.float32) if continuous else int(phase + 1)
-            obs, reward, terminated, truncated, info = env.step(action)
+            obs, reward, terminated, truncated, _info = env.step(action)
             observations.append(obs)
             actions.append(action)
             rewards.append(reward)

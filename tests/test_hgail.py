@@ -139,13 +139,18 @@ def test_hand_written_transition_and_policy_solve_toy_car(toy_car_demos):
 
     class RuleTransition(TaskTransitionModel):
         def next_latents(self, previous_latents, observations, deterministic, rng):
-            return np.array([[two_phase_push(float(x), float(c))] for x, c in zip(observations[:, 0], previous_latents[:, 0])])
+            return np.array(
+                [
+                    [two_phase_push(float(x), float(c))]
+                    for x, c in zip(observations[:, 0], previous_latents[:, 0], strict=False)
+                ]
+            )
 
     model = tiny_model(demos=toy_car_demos)
     model.transition = RuleTransition(1, 1, [4])
     model.policy.predict = lambda obs, deterministic=False, **_: ((obs[:, -1] > 0).astype(int) * 2, None)
     env = gym.make("MountainToyCar-v1")
-    rewards, lengths = evaluate_policy(model, env, n_eval_episodes=21, deterministic=True, return_episode_rewards=True)
+    _rewards, lengths = evaluate_policy(model, env, n_eval_episodes=21, deterministic=True, return_episode_rewards=True)
     assert max(lengths) < 400, f"every episode must reach the goal, got lengths {lengths}"
 
 

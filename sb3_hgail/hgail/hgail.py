@@ -23,6 +23,7 @@ from stable_baselines3.common.type_aliases import GymEnv
 from stable_baselines3.common.utils import obs_as_tensor
 from stable_baselines3.common.vec_env import VecEnv
 
+from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, env_id_of, expert_data
 from sb3_hgail.hgail.losses import (
     discriminator_loss,
@@ -66,6 +67,10 @@ class HierGAIL(PPO):
     :param transition_steps: full-batch gradient steps on T per iteration (phase 2)
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
+    :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
+        first rollout (the paper's set-up for FetchPickAndPlace); 0 starts from scratch
+    :param pretrain_transition_steps: gradient steps on T after the CVAE pre-training
+    :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
     """
 
@@ -80,7 +85,7 @@ class HierGAIL(PPO):
         latent_dim: int = 1,
         initial_latent: str = "uniform",
         mi_coef: float = 0.1,
-        kl_limit: float = 1.0,
+        kl_limit: float = 2.0,
         beta_init: float = 0.0,
         beta_lr: float = 0.01,
         max_importance_weight: float = 10.0,
@@ -89,9 +94,12 @@ class HierGAIL(PPO):
         transition_lr: float = 1e-3,
         disc_epochs: int = 1,
         posterior_epochs: int = 2,
-        transition_steps: int = 20,
+        transition_steps: int = 5,
         aux_batch_size: int = 256,
         aux_net_arch: list[int] | None = None,
+        pretrain_epochs: int = 50,
+        pretrain_transition_steps: int = 1000,
+        pretrain_kl_coef: float = 0.1,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
@@ -112,6 +120,9 @@ class HierGAIL(PPO):
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
         self.aux_batch_size = aux_batch_size
         self.aux_net_arch = [64, 64] if aux_net_arch is None else list(aux_net_arch)
+        self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
+        self.pretrain_kl_coef = pretrain_kl_coef
+        self.pretrained = False
         # On load, the demonstrations come back from the zip instead.
         self.expert: ExpertData | None = None
         if _init_setup_model:
@@ -152,6 +163,42 @@ class HierGAIL(PPO):
         super().set_env(env, force_reset)
         env.transition = self.transition
         env.seed(self.seed)
+
+    def _setup_learn(self, total_timesteps: int, *args, **kwargs) -> tuple[int, BaseCallback]:
+        total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
+        if self.pretrain_epochs > 0 and not self.pretrained:
+            self.pretrain()
+            self._last_obs = self.env.reset()  # the first latents come from the pre-trained T
+        return total_timesteps, callback
+
+    def pretrain(self) -> None:
+        """CVAE pre-training: Q as the encoder, the policy as the decoder, then T on the Q-labelled demonstrations."""
+        expert = ExpertData(self._expert_states().cpu().numpy(), self.expert.actions, self.expert.episode_starts)
+        losses = train_cvae(
+            self.policy,
+            self.posterior,
+            expert,
+            self.pretrain_epochs,
+            self.aux_batch_size,
+            self.posterior_lr,
+            self.pretrain_kl_coef,
+        )
+        self.logger.record("pretrain/cvae_loss_first", losses[0])
+        self.logger.record("pretrain/cvae_loss_last", losses[-1])
+        for _ in range(max(1, self.pretrain_transition_steps // self.transition_steps)):
+            self._train_transition()
+        self.pretrained = True
+
+    def learn(
+        self: SelfHierGAIL,
+        total_timesteps: int,
+        callback=None,
+        log_interval: int = 1,
+        tb_log_name: str = "HierGAIL",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfHierGAIL:
+        return super().learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
 
     # Phase 1: D, Q and the learned reward, between the rollout and the PPO update.
 

@@ -1,0 +1,191 @@
+"""
+Train, evaluate over 100 episodes as the paper does, and write the results with their provenance.
+
+    python -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3
+
+Each run is a separate process, so its wall-clock time and peak memory are its own. With ``--ppo``,
+plain SB3 PPO is trained beside it on the same env, settings and budget, and the cost ratio is reported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import platform
+import resource
+import shlex
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+CONFIG = Path(__file__).resolve().parent.parent / "zoo_configs" / "hgail.yml"
+ZOO_ONLY_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_wrapper", "callback", "frame_stack")
+
+
+def task_hyperparameters(task: str, config: Path = CONFIG) -> dict[str, Any]:
+    """The task's entry of the rl-zoo style config, ``policy_kwargs`` evaluated as rl-zoo does."""
+    entries = yaml.safe_load(config.read_text())
+    if task not in entries:
+        raise ValueError(f"no hyperparameters for {task!r} in {config}; it has {sorted(entries)}")
+    hyperparameters = dict(entries[task])
+    if isinstance(hyperparameters.get("policy_kwargs"), str):
+        hyperparameters["policy_kwargs"] = eval(hyperparameters["policy_kwargs"])
+    return hyperparameters
+
+
+def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any]:
+    """Average return +- std and success rate over ``n_episodes`` deterministic episodes."""
+    import gymnasium as gym
+    from stable_baselines3.common.evaluation import evaluate_policy
+    from stable_baselines3.common.monitor import Monitor
+
+    successes: list[bool] = []
+
+    def record_success(local: dict[str, Any], _: dict[str, Any]) -> None:
+        if local["done"]:
+            successes.append(bool(local["info"].get("is_success", False)))
+
+    env = Monitor(gym.make(task))
+    env.reset(seed=seed)
+    returns, lengths = evaluate_policy(
+        model, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True, callback=record_success
+    )
+    return {
+        "episodes": n_episodes,
+        "return_mean": float(np.mean(returns)),
+        "return_std": float(np.std(returns)),
+        "length_mean": float(np.mean(lengths)),
+        "success_rate": float(np.mean(successes)),
+    }
+
+
+def run(method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], n_eval: int) -> dict[str, Any]:
+    """One training run and its evaluation."""
+    import torch as th
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from sb3_hgail import HierGAIL
+
+    th.set_num_threads(1)
+    hyperparameters = {**task_hyperparameters(task), **overrides}
+    n_envs, policy = hyperparameters.pop("n_envs", 1), hyperparameters.pop("policy", "MlpPolicy")
+    for key in ZOO_ONLY_KEYS:
+        hyperparameters.pop(key, None)
+    env = make_vec_env(task, n_envs=n_envs, seed=seed)
+    start = time.perf_counter()
+    if method == "ppo":
+        ppo_keys = set(PPO.__init__.__code__.co_varnames)
+        model = PPO(policy, env, seed=seed, **{k: v for k, v in hyperparameters.items() if k in ppo_keys})
+    else:
+        model = HierGAIL(policy, env, seed=seed, **hyperparameters)
+    model.learn(timesteps)
+    train_seconds = time.perf_counter() - start
+    return {
+        "method": method,
+        "task": task,
+        "seed": seed,
+        "timesteps": timesteps,
+        "n_envs": n_envs,
+        "hyperparameters": {
+            k: repr(v) if not isinstance(v, int | float | str | bool) else v for k, v in hyperparameters.items()
+        },
+        "train_seconds": train_seconds,
+        "steps_per_second": timesteps / train_seconds,
+        "peak_memory_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        **evaluate(model, task, n_eval, seed=10_000 + seed),
+    }
+
+
+def versions() -> dict[str, str]:
+    import gymnasium
+    import imitation
+    import stable_baselines3
+    import torch
+
+    import sb3_hgail
+
+    return {
+        "python": platform.python_version(),
+        "torch": torch.__version__,
+        "stable_baselines3": stable_baselines3.__version__,
+        "gymnasium": gymnasium.__version__,
+        "imitation": imitation.__version__,
+        "numpy": np.__version__,
+        "sb3_hgail": sb3_hgail.__version__,
+    }
+
+
+def summarize(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    summary: dict[str, Any] = {}
+    for method in sorted({r["method"] for r in runs}):
+        mine = [r for r in runs if r["method"] == method]
+        summary[method] = {
+            "seeds": [r["seed"] for r in mine],
+            "success_rate_per_seed": [r["success_rate"] for r in mine],
+            "return_mean_per_seed": [r["return_mean"] for r in mine],
+            "success_rate_mean": float(np.mean([r["success_rate"] for r in mine])),
+            "return_mean": float(np.mean([r["return_mean"] for r in mine])),
+            "return_std_across_seeds": float(np.std([r["return_mean"] for r in mine])),
+            "train_seconds_mean": float(np.mean([r["train_seconds"] for r in mine])),
+            "peak_memory_mb_max": float(np.max([r["peak_memory_mb"] for r in mine])),
+        }
+    if "hgail" in summary and "ppo" in summary:
+        summary["hgail_over_ppo_time_ratio"] = summary["hgail"]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
+    return summary
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m sb3_hgail.benchmark", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--task", required=True, help="env id with an entry in zoo_configs/hgail.yml")
+    parser.add_argument("--seeds", type=int, default=3, help="number of seeds (0, 1, ...)")
+    parser.add_argument("--first-seed", type=int, default=0)
+    parser.add_argument("--timesteps", type=float, default=None, help="budget per run (default: the config's n_timesteps)")
+    parser.add_argument("--ppo", action="store_true", help="also train plain PPO on the same settings, for the cost ratio")
+    parser.add_argument(
+        "--hyperparams", type=json.loads, default={}, help="JSON overrides of the config, e.g. '{\"mi_coef\": 0.5}'"
+    )
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--workers", type=int, default=2, help="runs in parallel (one core each)")
+    parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the results file")
+    args = parser.parse_args(argv)
+    timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
+    jobs = [("hgail", s) for s in range(args.first_seed, args.first_seed + args.seeds)]
+    if args.ppo:
+        jobs += [("ppo", s) for s in range(args.first_seed, args.first_seed + args.seeds)]
+    runs: list[dict[str, Any]] = []
+    # A fresh process per run, so that each run's time and peak memory are its own.
+    with ProcessPoolExecutor(args.workers, mp_context=mp.get_context("spawn"), max_tasks_per_child=1) as pool:
+        futures = [pool.submit(run, m, args.task, s, timesteps, args.hyperparams, args.eval_episodes) for m, s in jobs]
+        for future in as_completed(futures):
+            result = future.result()
+            runs.append(result)
+            print(
+                f"[{len(runs)}/{len(jobs)}] {result['method']} seed {result['seed']}: success {result['success_rate']:.2f}, "
+                f"return {result['return_mean']:.2f} +- {result['return_std']:.2f}, {result['train_seconds']:.0f} s",
+                flush=True,
+            )
+    report = {
+        "command": "python -m sb3_hgail.benchmark " + shlex.join(sys.argv[1:] if argv is None else argv),
+        "task": args.task,
+        "timesteps": timesteps,
+        "eval_episodes": args.eval_episodes,
+        "versions": versions(),
+        "summary": summarize(runs),
+        "runs": sorted(runs, key=lambda r: (r["method"], r["seed"])),
+    }
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / f"{args.task}.json"
+    path.write_text(json.dumps(report, indent=2))
+    print(json.dumps(report["summary"], indent=2))
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

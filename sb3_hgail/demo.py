@@ -1,0 +1,51 @@
+"""
+``make demo``: train HierGAIL on MountainToyCar-v1 from the shipped demonstrations, then print its success rate
+over 100 evaluation episodes and plot the sub-task latent of one episode.
+
+    python -m sb3_hgail.demo [--timesteps N] [--seed S]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import torch as th
+
+TASK = "MountainToyCar-v1"
+
+
+def main(argv: list[str] | None = None) -> None:
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from sb3_hgail import HierGAIL
+    from sb3_hgail.benchmark import ZOO_ONLY_KEYS, evaluate, task_hyperparameters
+    from sb3_hgail.plot_latent import plot_latent
+
+    parser = argparse.ArgumentParser(prog="python -m sb3_hgail.demo", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--timesteps", type=float, default=None, help="training budget (default: zoo_configs/hgail.yml)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="where the model and the latent plot go")
+    args = parser.parse_args(argv)
+    th.set_num_threads(1)
+    hyperparameters = task_hyperparameters(TASK)
+    timesteps = int(args.timesteps or hyperparameters["n_timesteps"])
+    env = make_vec_env(TASK, n_envs=hyperparameters.pop("n_envs", 1), seed=args.seed)
+    policy = hyperparameters.pop("policy")
+    for key in ZOO_ONLY_KEYS:
+        hyperparameters.pop(key, None)
+    model = HierGAIL(policy, env, seed=args.seed, verbose=0, tensorboard_log=str(args.out / "tb"), **hyperparameters)
+    print(f"training HierGAIL on {TASK} from the shipped demonstrations for {timesteps} steps (seed {args.seed})")
+    model.learn(timesteps, progress_bar=True)
+    model.save(args.out / "hgail_toycar.zip")
+    result = evaluate(model, TASK, n_episodes=100, seed=10_000 + args.seed)
+    plot_latent(model, TASK, args.out / "latent.png", seed=args.seed)
+    print(
+        f"{TASK}: success rate {result['success_rate']:.2f} over 100 episodes, "
+        f"return {result['return_mean']:.2f} +- {result['return_std']:.2f}"
+    )
+    print(f"model: {args.out / 'hgail_toycar.zip'}, latent plot: {args.out / 'latent.png'}, tensorboard: {args.out / 'tb'}")
+
+
+if __name__ == "__main__":
+    main()

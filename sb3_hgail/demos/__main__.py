@@ -1,0 +1,117 @@
+"""
+``python -m sb3_hgail.demos``: make the bundled demonstrations, or look at demonstrations.
+
+With no arguments it regenerates every bundled file from scratch (experts included) in ``demos/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import shlex
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import torch
+
+from sb3_hgail.demos.experts import ALGOS
+from sb3_hgail.demos.load import BUNDLED_ENV_IDS, bundled_demos_root, load
+from sb3_hgail.demos.pipeline import make_demonstrations
+from sb3_hgail.demos.summary import plot_demonstrations, summarize
+
+COMMANDS = ("make", "inspect")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m sb3_hgail.demos",
+        description="Expert demonstrations for the compound tasks. Without a command, runs `make` "
+        "(with no arguments at all: regenerate every bundled file, experts included).",
+        epilog="Options without a command go to `make`; see `python -m sb3_hgail.demos make --help`. "
+        "Format and provenance: docs/demos.md.",
+    )
+    commands = parser.add_subparsers(dest="command")
+    make = commands.add_parser("make", help="train or load an expert, record demonstrations, write them with a manifest")
+    make.add_argument(
+        "--env",
+        action="append",
+        dest="envs",
+        metavar="ENV_ID",
+        help=f"task to make demonstrations for (repeatable; default: {', '.join(BUNDLED_ENV_IDS)})",
+    )
+    make.add_argument(
+        "--algo",
+        choices=sorted(ALGOS),
+        help="expert algorithm (default: dqn for the discrete car, sac for the continuous one)",
+    )
+    make.add_argument("--expert", metavar="ZIP", help="use this SB3 model zip instead of training an expert")
+    make.add_argument("--timesteps", type=int, help="the expert's training budget (default: rl-zoo's)")
+    make.add_argument("--episodes", type=int, default=60, help="successful episodes to keep (default: 60)")
+    make.add_argument("--max-attempts", type=int, help="most episodes to record (default: 3 x --episodes)")
+    make.add_argument("--seed", type=int, default=0, help="training seed; episode i is reset with seed + i (default: 0)")
+    make.add_argument("--eval-episodes", type=int, default=100, help="expert evaluation episodes (default: 100)")
+    make.add_argument("--out", type=Path, help=f"output folder (default: {bundled_demos_root()})")
+    make.add_argument("--no-progress", action="store_true", help="hide the progress bars")
+    inspect = commands.add_parser("inspect", help="print a summary of demonstrations and plot them to a PNG")
+    inspect.add_argument(
+        "sources", nargs="*", help=f"demonstration folders or env ids (default: {', '.join(BUNDLED_ENV_IDS)})"
+    )
+    inspect.add_argument("--env", help="env id to check the folders against")
+    inspect.add_argument("--plot", type=Path, default=Path("demos-inspection.png"), help="PNG to write (default: %(default)s)")
+    inspect.add_argument("--episodes", type=int, default=5, help="episodes to list and trace (default: 5)")
+    return parser
+
+
+def run_make(args: argparse.Namespace, command: str) -> None:
+    envs = args.envs or list(BUNDLED_ENV_IDS)
+    if args.expert and len(envs) != 1:
+        parser_error(f"--expert needs exactly one --env, got {envs}")
+    for env_id in envs:
+        folder = make_demonstrations(
+            env_id,
+            args.out or bundled_demos_root(),
+            expert_path=args.expert,
+            algo=args.algo,
+            n_timesteps=args.timesteps,
+            n_episodes=args.episodes,
+            seed=args.seed,
+            eval_episodes=args.eval_episodes,
+            max_attempts=args.max_attempts,
+            command=command,
+            progress_bar=not args.no_progress,
+        )
+        print(summarize(load(folder, env_id), name=str(folder)))
+
+
+def run_inspect(args: argparse.Namespace) -> None:
+    sources = args.sources or list(BUNDLED_ENV_IDS)
+    groups = {source: load(source, args.env) for source in sources}
+    for source, trajectories in groups.items():
+        print(summarize(trajectories, name=source, n_episodes=args.episodes))
+    plot_demonstrations(groups, args.plot, n_traces=args.episodes)
+    print(f"plot written to {args.plot}")
+
+
+def parser_error(message: str) -> None:
+    build_parser().error(message)
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    # Training and replay are small networks; one thread is fastest and leaves the other cores alone.
+    torch.set_num_threads(1)
+    logging.basicConfig(level=logging.WARNING, format="%(message)s")
+    logging.getLogger("sb3_hgail").setLevel(logging.INFO)
+    command = shlex.join(["python", "-m", "sb3_hgail.demos", *argv])
+    if not argv or argv[0] not in (*COMMANDS, "-h", "--help"):
+        argv = ["make", *argv]
+    args = build_parser().parse_args(argv)
+    if args.command == "inspect":
+        run_inspect(args)
+    else:
+        run_make(args, command)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,351 @@
+"""Stock SB3 experts for the demonstrations: trained with rl-zoo's tuned hyperparameters, or loaded from a zip."""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import os
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+from sb3_contrib import QRDQN, TQC
+from stable_baselines3 import A2C, DQN, PPO, SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+
+import sb3_hgail  # noqa: F401  (registers the toy cars with gymnasium)
+from sb3_hgail.envs import FULL_STATE_TWINS
+
+ALGOS: dict[str, type[BaseAlgorithm]] = {
+    "a2c": A2C,
+    "dqn": DQN,
+    "ppo": PPO,
+    "qrdqn": QRDQN,
+    "sac": SAC,
+    "td3": TD3,
+    "tqc": TQC,
+}
+
+# The rl-zoo entry whose tuned hyperparameters fit each expert env: the twins have gymnasium's dynamics.
+ZOO_ENV_IDS = {
+    "MountainToyCarFullState-v1": "MountainCar-v0",
+    "MountainToyCarContinuousFullState-v1": "MountainCarContinuous-v0",
+}
+
+# The expert trained for each task by default: the zoo algorithm whose tuned budget solves its twin.
+DEFAULT_EXPERT_ALGOS = {
+    "MountainToyCar-v1": "dqn",
+    "MountainToyCarContinuous-v1": "sac",
+}
+
+# Zoo keys that configure the experiment rather than the algorithm; each is handled or refused below.
+_ZOO_ONLY_KEYS = ("n_timesteps", "policy", "n_envs", "normalize")
+_UNSUPPORTED_ZOO_KEYS = ("frame_stack", "env_wrapper", "callback", "vec_env_wrapper", "normalize_kwargs")
+
+
+def expert_env_id(env_id: str) -> str:
+    """The env on which the expert of ``env_id`` acts: its full-state twin if it has one, else ``env_id`` itself."""
+    return FULL_STATE_TWINS.get(env_id, env_id)
+
+
+@dataclass
+class ZooHyperparams:
+    """
+    rl-zoo's tuned hyperparameters for one algorithm and env, split as rl-zoo's experiment manager splits them.
+
+    :param algo: the zoo's algorithm name (``dqn``, ``sac``, ...)
+    :param zoo_env_id: the key in the zoo's yaml file
+    :param source: the yaml file they were read from
+    :param raw: the entry as written in the yaml file
+    :param policy: the policy name given to the algorithm
+    :param n_timesteps: the zoo's training budget
+    :param n_envs: the number of parallel envs the zoo trains with
+    :param kwargs: the algorithm's constructor arguments (``policy_kwargs`` evaluated, schedules built)
+    :param dropped: zoo keys not applied, with the reason
+    """
+
+    algo: str
+    zoo_env_id: str
+    source: str
+    raw: dict[str, Any]
+    policy: str
+    n_timesteps: int
+    n_envs: int
+    kwargs: dict[str, Any]
+    dropped: dict[str, str] = field(default_factory=dict)
+
+
+def zoo_hyperparams(algo: str, zoo_env_id: str) -> ZooHyperparams:
+    """
+    Read rl-zoo's tuned hyperparameters from the yaml files of the installed ``rl_zoo3`` package.
+
+    :param algo: the zoo's algorithm name, e.g. ``"dqn"``
+    :param zoo_env_id: the env key in the zoo's file, e.g. ``"MountainCar-v0"``
+    :return: the hyperparameters, ready for the algorithm's constructor
+    """
+    try:
+        import rl_zoo3
+        import yaml
+        from rl_zoo3.utils import linear_schedule
+    except ImportError as error:
+        raise ImportError("training an expert reads rl-zoo's hyperparameters: pip install 'sb3-hgail[zoo]'") from error
+    source = Path(rl_zoo3.__file__).parent / "hyperparams" / f"{algo}.yml"
+    if not source.is_file():
+        raise ValueError(f"rl-zoo has no hyperparameter file for algorithm {algo!r} (looked for {source})")
+    with open(source) as f:
+        entries = yaml.safe_load(f)
+    if zoo_env_id not in entries:
+        raise ValueError(f"rl-zoo's {source.name} has no entry for {zoo_env_id!r}")
+    raw = entries[zoo_env_id]
+    kwargs = {key: value for key, value in raw.items() if key not in _ZOO_ONLY_KEYS}
+    for key in _UNSUPPORTED_ZOO_KEYS:
+        if key in kwargs:
+            raise ValueError(f"rl-zoo's {algo} entry for {zoo_env_id} uses {key!r}, which expert training does not support")
+    if isinstance(kwargs.get("policy_kwargs"), str):
+        # rl-zoo writes policy_kwargs as Python source and evaluates it the same way.
+        kwargs["policy_kwargs"] = eval(kwargs["policy_kwargs"], {"dict": dict, "nn": torch.nn, "th": torch})
+    for key in ("learning_rate", "clip_range", "clip_range_vf"):
+        if isinstance(kwargs.get(key), str) and kwargs[key].startswith("lin_"):
+            kwargs[key] = linear_schedule(float(kwargs[key][len("lin_") :]))
+    dropped = {}
+    if raw.get("normalize"):
+        # A VecNormalize expert would need its statistics at every replay; the toy cars' observations are already O(1).
+        dropped["normalize"] = "VecNormalize is not used, so the expert replays on the plain env"
+    return ZooHyperparams(
+        algo=algo,
+        zoo_env_id=zoo_env_id,
+        source=f"rl_zoo3/hyperparams/{algo}.yml (rl_zoo3 {_version('rl_zoo3')})",
+        raw=dict(raw),
+        policy=raw.get("policy", "MlpPolicy"),
+        n_timesteps=int(raw["n_timesteps"]),
+        n_envs=int(raw.get("n_envs", 1)),
+        kwargs=kwargs,
+        dropped=dropped,
+    )
+
+
+@dataclass
+class ExpertEvaluation:
+    """
+    Deterministic evaluation of an expert over ``n_episodes`` episodes with SB3's ``evaluate_policy``.
+
+    :param env_id: the env it was evaluated on
+    :param n_episodes: the number of episodes
+    :param seed: the seed of the evaluation env
+    :param mean_return: mean episode return
+    :param std_return: standard deviation of the episode return
+    :param mean_length: mean episode length
+    :param success_rate: share of episodes whose last step has ``info["is_success"]``
+    """
+
+    env_id: str
+    n_episodes: int
+    seed: int
+    mean_return: float
+    std_return: float
+    mean_length: float
+    success_rate: float
+
+
+def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, seed: int = 0) -> ExpertEvaluation:
+    """
+    Evaluate ``expert`` deterministically on ``env_id`` (use the expert env, e.g. the full-state twin).
+
+    :param expert: an SB3 model
+    :param env_id: the env it acts in
+    :param n_episodes: the number of evaluation episodes
+    :param seed: the seed of the evaluation env (episodes continue its random stream)
+    """
+    env = make_vec_env(env_id, n_envs=1, seed=seed)
+    successes: list[bool] = []
+
+    def note_success(locals_: dict[str, Any], _globals: dict[str, Any]) -> None:
+        if locals_["done"]:
+            successes.append(bool(locals_["info"].get("is_success", False)))
+
+    returns, lengths = evaluate_policy(
+        expert, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True, callback=note_success
+    )
+    env.close()
+    return ExpertEvaluation(
+        env_id=env_id,
+        n_episodes=n_episodes,
+        seed=seed,
+        mean_return=float(np.mean(returns)),
+        std_return=float(np.std(returns)),
+        mean_length=float(np.mean(lengths)),
+        success_rate=float(np.mean(successes)),
+    )
+
+
+@dataclass
+class ExpertInfo:
+    """
+    Where an expert comes from; saved beside its zip as ``<name>.json`` and copied into the demo manifests.
+
+    :param algo: the algorithm name, a key of ``ALGOS``
+    :param env_id: the env it was trained on
+    :param seed: the training seed
+    :param timesteps: environment steps of training
+    :param hyperparameters: the zoo entry used, its source and what was dropped or changed
+    :param evaluation: its deterministic evaluation, once made
+    """
+
+    algo: str
+    env_id: str
+    seed: int | None
+    timesteps: int
+    hyperparameters: dict[str, Any]
+    evaluation: ExpertEvaluation | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def train_expert(
+    env_id: str,
+    algo: str | None = None,
+    *,
+    n_timesteps: int | None = None,
+    seed: int = 0,
+    progress_bar: bool = True,
+    verbose: int = 0,
+) -> tuple[BaseAlgorithm, ExpertInfo]:
+    """
+    Train a stock SB3 / sb3-contrib expert with rl-zoo's tuned hyperparameters for ``env_id``.
+
+    :param env_id: a compound task (its expert is trained on its full-state twin) or any env id
+    :param algo: the algorithm, a key of ``ALGOS`` with an rl-zoo entry for the env; ``None`` takes
+        ``DEFAULT_EXPERT_ALGOS[env_id]``
+    :param n_timesteps: the training budget; ``None`` takes the zoo's
+    :param seed: seeds the algorithm and the training envs
+    :param progress_bar: show SB3's progress bar while training
+    :param verbose: SB3's verbosity
+    :return: the trained model and its provenance (not yet evaluated)
+    """
+    algo = algo or default_expert_algo(env_id)
+    if algo not in ALGOS:
+        raise ValueError(f"unknown expert algorithm {algo!r}; expected one of {sorted(ALGOS)}")
+    train_env_id = expert_env_id(env_id)
+    zoo = zoo_hyperparams(algo, ZOO_ENV_IDS.get(train_env_id, train_env_id))
+    budget = zoo.n_timesteps if n_timesteps is None else int(n_timesteps)
+    venv = make_vec_env(train_env_id, n_envs=zoo.n_envs, seed=seed)
+    model = ALGOS[algo](zoo.policy, venv, seed=seed, verbose=verbose, **copy.deepcopy(zoo.kwargs))
+    model.learn(budget, progress_bar=progress_bar)
+    hyperparameters = {
+        "source": zoo.source,
+        "zoo_env_id": zoo.zoo_env_id,
+        "zoo_entry": zoo.raw,
+        "zoo_n_timesteps": zoo.n_timesteps,
+        "n_timesteps": budget,
+        "dropped": zoo.dropped,
+        "policy": zoo.policy,
+        "n_envs": zoo.n_envs,
+        "algorithm_kwargs": {key: _json_safe(value) for key, value in zoo.kwargs.items()},
+    }
+    return model, ExpertInfo(algo, train_env_id, seed, int(model.num_timesteps), hyperparameters)
+
+
+def default_expert_algo(env_id: str) -> str:
+    """The algorithm of the default expert of ``env_id`` (a task or its twin)."""
+    for task, algo in DEFAULT_EXPERT_ALGOS.items():
+        if env_id in (task, expert_env_id(task)):
+            return algo
+    raise ValueError(f"no default expert algorithm for {env_id}; pass one of {sorted(ALGOS)}")
+
+
+def continue_training(model: BaseAlgorithm, info: ExpertInfo, n_timesteps: int, progress_bar: bool = True) -> None:
+    """Train ``model`` for ``n_timesteps`` more steps, keeping its schedules' place, and note it in ``info``."""
+    model.learn(n_timesteps, reset_num_timesteps=False, progress_bar=progress_bar)
+    info.timesteps = int(model.num_timesteps)
+    info.hyperparameters["n_timesteps"] += n_timesteps
+
+
+def expert_file_name(env_id: str, algo: str) -> str:
+    """``<expert env id>-<algo>.zip``, the name an expert of ``env_id`` is saved under."""
+    return f"{expert_env_id(env_id)}-{algo}.zip"
+
+
+def save_expert(model: BaseAlgorithm, info: ExpertInfo, path: str | os.PathLike) -> Path:
+    """
+    Save ``model`` as an SB3 zip and its provenance beside it as ``<path without .zip>.json``.
+
+    :return: the path of the zip
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    model.save(path)
+    with open(path.with_suffix(".json"), "w") as f:
+        json.dump(info.to_dict(), f, indent=2)
+        f.write("\n")
+    return path
+
+
+def load_expert(path: str | os.PathLike, algo: str | None = None) -> tuple[BaseAlgorithm, ExpertInfo]:
+    """
+    Load an SB3 zip saved by ``save_expert`` (provenance from the ``.json`` beside it) or by any SB3 user.
+
+    :param path: the zip
+    :param algo: its algorithm; ``None`` reads it from the provenance file or a name ending in ``-<algo>.zip``
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no expert zip at {path}")
+    sidecar = path.with_suffix(".json")
+    saved = json.loads(sidecar.read_text()) if sidecar.is_file() else None
+    if algo is None:
+        algo = saved["algo"] if saved else path.stem.rsplit("-", 1)[-1].lower()
+    if algo not in ALGOS:
+        raise ValueError(f"cannot tell the algorithm of expert {path}: pass algo= or --algo (one of {sorted(ALGOS)})")
+    model = ALGOS[algo].load(path, device="cpu")
+    if saved:
+        saved.pop("evaluation", None)
+        info = ExpertInfo(**saved)
+    else:
+        provenance = {"source": f"loaded from {path}, no provenance file"}
+        info = ExpertInfo(algo, "unknown", None, int(model.num_timesteps), provenance)
+    return model, info
+
+
+def sha256_file(path: str | os.PathLike) -> str:
+    """The sha256 of a file's bytes, as hex."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+def check_env_matches(model: BaseAlgorithm, env_id: str) -> None:
+    """Raise a ValueError if ``model`` cannot act in ``env_id`` (different observation or action space)."""
+    env = gym.make(env_id)
+    if model.observation_space.shape != env.observation_space.shape or model.action_space != env.action_space:
+        raise ValueError(
+            f"the expert acts on observations {model.observation_space} with actions {model.action_space}, "
+            f"but {env_id} has {env.observation_space} and {env.action_space}"
+        )
+    env.close()
+
+
+def _json_safe(value: Any) -> Any:
+    """``value`` if JSON can hold it, else its repr (schedules, classes)."""
+    try:
+        json.dumps(value)
+    except TypeError:
+        return repr(value)
+    return value
+
+
+def _version(package: str) -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(package)
+    except PackageNotFoundError:
+        return "not installed"

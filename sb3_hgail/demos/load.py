@@ -1,0 +1,211 @@
+"""Loading demonstrations (bundled, from a folder, or in memory) and checking them against an env's spaces."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from imitation.data import serialize
+from imitation.data.types import Trajectory, TrajectoryWithRew
+
+import sb3_hgail
+
+# The env ids whose demonstrations ship in the repository's demos/ folder.
+BUNDLED_ENV_IDS = ("MountainToyCar-v1", "MountainToyCarContinuous-v1")
+DEMOS_ENV_VAR = "SB3_HGAIL_DEMOS"
+
+
+def bundled_demos_root() -> Path:
+    """The folder of bundled demonstrations: ``$SB3_HGAIL_DEMOS`` if set, else ``demos/`` at the repository root."""
+    override = os.environ.get(DEMOS_ENV_VAR)
+    return Path(override) if override else Path(sb3_hgail.__file__).resolve().parent.parent / "demos"
+
+
+def bundled_demos_path(env_id: str) -> Path:
+    """The folder that holds (or would hold) the bundled demonstrations of ``env_id``."""
+    return bundled_demos_root() / env_id.replace("/", "_")
+
+
+def available_bundled_env_ids() -> list[str]:
+    """The env ids that have a demonstration folder in the bundled folder now."""
+    root = bundled_demos_root()
+    if not root.is_dir():
+        return []
+    return sorted(p.name for p in root.iterdir() if p.is_dir() and (root / f"{p.name}.manifest.json").is_file())
+
+
+def load(
+    source: str | os.PathLike | Sequence[Trajectory] | None = None,
+    env_id: str | None = None,
+    *,
+    observation_space: spaces.Space | None = None,
+    action_space: spaces.Space | None = None,
+) -> list[Trajectory]:
+    """
+    Load demonstrations and check them against an env's spaces, so that bad data fails here and not inside training.
+
+    Files saved with rewards (all bundled ones) give ``TrajectoryWithRew``; trajectories given in memory are
+    returned as they are.
+
+    :param source: ``None`` or an env id (the bundled demonstrations of that env), a folder saved with
+        ``imitation.data.serialize.save``, or a sequence of imitation ``Trajectory`` objects
+    :param env_id: the env the demonstrations are for; its spaces are checked unless given below.
+        Defaults to ``source`` when that is an env id.
+    :param observation_space: the observation space to check against (overrides ``env_id``'s)
+    :param action_space: the action space to check against (overrides ``env_id``'s)
+    :raises FileNotFoundError: if a path does not exist
+    :raises ValueError: on anything else that is wrong, naming the source and what was expected and found
+    """
+    if source is None or (isinstance(source, str) and _is_env_id(source)):
+        source_env_id = source or env_id
+        if source_env_id is None:
+            raise ValueError(
+                "load() needs demonstrations: pass a path, an env id with bundled demonstrations, or trajectories"
+            )
+        env_id = env_id or source_env_id
+        trajectories, where = _read_bundled(source_env_id)
+    elif isinstance(source, str | os.PathLike):
+        trajectories, where = _read_folder(Path(source)), f"the demonstrations in {source}"
+    elif isinstance(source, Sequence):
+        trajectories, where = list(source), "the given list"
+    else:
+        raise ValueError(f"cannot load demonstrations from a {type(source).__name__}; pass a path, an env id or trajectories")
+    if env_id is not None and (observation_space is None or action_space is None):
+        env = gym.make(env_id)
+        observation_space = env.observation_space if observation_space is None else observation_space
+        action_space = env.action_space if action_space is None else action_space
+        env.close()
+    expects = f"env {env_id}" if env_id else "the given space"
+    if not trajectories:
+        raise ValueError(f"no trajectories in {where}")
+    for index, trajectory in enumerate(trajectories):
+        check_trajectory(trajectory, f"trajectory {index} of {where}", observation_space, action_space, expects)
+    return trajectories
+
+
+def _is_env_id(source: str) -> bool:
+    """A string names an env (not a path) if it is a registered env id and no file or folder of that name exists."""
+    return not os.path.exists(source) and (source in gym.registry or source in BUNDLED_ENV_IDS)
+
+
+def _read_bundled(env_id: str) -> tuple[list[Trajectory], str]:
+    path = bundled_demos_path(env_id)
+    if not path.exists():
+        available = available_bundled_env_ids()
+        if env_id in BUNDLED_ENV_IDS:
+            raise FileNotFoundError(
+                f"the bundled demonstrations of {env_id} are missing from {path}; make them with "
+                f"`python -m sb3_hgail.demos --env {env_id}` or set ${DEMOS_ENV_VAR} to the folder that holds them"
+            )
+        raise ValueError(
+            f"no bundled demonstrations for {env_id}: bundled demonstrations exist for {available or 'no env'} "
+            f"(in {bundled_demos_root()}); pass a path to your own demonstrations, e.g. made with "
+            f"`python -m sb3_hgail.demos --env {env_id} --out DIR`"
+        )
+    return _read_folder(path), f"the demonstrations in {path}"
+
+
+def _read_folder(path: Path) -> list[Trajectory]:
+    """Read what ``imitation.data.serialize.save`` wrote, materialised as plain arrays, with errors that name ``path``."""
+    if not path.exists():
+        # A bare name is more likely a mistyped env id than a missing folder.
+        hint = "" if len(path.parts) > 1 else " (nor is it a registered env id)"
+        raise FileNotFoundError(f"no demonstrations at {path}: no such file or folder{hint}")
+    if path.is_file() and path.stat().st_size == 0:
+        raise ValueError(
+            f"demonstrations in {path}: the file is empty; expected a folder saved by imitation.data.serialize.save"
+        )
+    if path.is_dir() and not any(path.iterdir()):
+        raise ValueError(f"demonstrations in {path}: the folder is empty; expected one saved by imitation.data.serialize.save")
+    try:
+        # A dataset of no trajectories is saved without data files and cannot be read back; report it as empty instead.
+        if path.is_dir() and (path / "dataset_info.json").is_file() and not any(path.glob("*.arrow")):
+            return []
+        stored = serialize.load(path)
+        # The dataset gives nested lists back as float64; restore the dtypes it stored.
+        dtypes = _stored_dtypes(stored.dataset.features) if hasattr(stored, "dataset") else {}
+        trajectories = []
+        for index in range(len(stored)):
+            trajectory = stored[index]
+            arrays = {key: np.asarray(getattr(trajectory, key), dtype=dtype) for key, dtype in dtypes.items()}
+            infos = None if trajectory.infos is None else np.array(list(trajectory.infos), dtype=object)
+            trajectories.append(dataclasses.replace(trajectory, infos=infos, **arrays))
+    except Exception as error:
+        raise ValueError(
+            f"demonstrations in {path} cannot be read as imitation trajectories "
+            f"(expected a folder saved by imitation.data.serialize.save): {type(error).__name__}: {error}"
+        ) from error
+    return trajectories
+
+
+def _stored_dtypes(features: dict) -> dict[str, np.dtype]:
+    """The numpy dtype of the numeric columns of a trajectory dataset, from its (nested) features."""
+    dtypes = {}
+    for key in ("obs", "acts", "rews"):
+        if key not in features:
+            continue
+        feature = features[key]
+        while hasattr(feature, "feature"):
+            feature = feature.feature
+        if getattr(feature, "dtype", None) not in (None, "string"):
+            dtypes[key] = np.dtype(feature.dtype)
+    return dtypes
+
+
+def check_trajectory(
+    trajectory: Trajectory,
+    label: str,
+    observation_space: spaces.Space | None,
+    action_space: spaces.Space | None,
+    expects: str = "the env",
+) -> None:
+    """
+    Raise a ValueError naming ``label`` if ``trajectory`` does not fit the spaces or holds NaN or infinite values.
+
+    :param trajectory: the trajectory to check
+    :param label: how the error names it, e.g. ``"trajectory 3 of the given list"``
+    :param observation_space: the expected observation space, or ``None`` to skip the check
+    :param action_space: the expected action space, or ``None`` to skip the check
+    :param expects: who expects the spaces, e.g. ``"env MountainToyCar-v1"``
+    """
+    if not isinstance(trajectory, Trajectory):
+        raise ValueError(f"{label} is a {type(trajectory).__name__}, expected an imitation.data.types.Trajectory")
+    obs, acts = trajectory.obs, np.asarray(trajectory.acts)
+    if not isinstance(obs, np.ndarray):
+        raise ValueError(f"{label} has observations of type {type(obs).__name__}, expected a numpy array")
+    if len(obs) != len(acts) + 1:
+        raise ValueError(f"{label} has {len(obs)} observations for {len(acts)} actions, expected one more observation")
+    if observation_space is not None and obs.shape[1:] != observation_space.shape:
+        raise ValueError(f"{label} has observations of shape {obs.shape[1:]}, {expects} expects {observation_space.shape}")
+    if action_space is not None:
+        _check_actions(acts, label, action_space, expects)
+    arrays = {"observations": obs, "actions": acts}
+    if isinstance(trajectory, TrajectoryWithRew):
+        arrays["rewards"] = np.asarray(trajectory.rews)
+    for name, array in arrays.items():
+        if not (np.issubdtype(array.dtype, np.number) or array.dtype == np.bool_):
+            raise ValueError(f"{label} has {name} of dtype {array.dtype}, expected numbers")
+        bad = ~np.isfinite(array)
+        if bad.any():
+            step = int(np.argwhere(bad)[0][0])
+            raise ValueError(f"{label} has NaN or infinite {name} (first at step {step})")
+
+
+def _check_actions(acts: np.ndarray, label: str, action_space: spaces.Space, expects: str) -> None:
+    if acts.shape[1:] != action_space.shape:
+        raise ValueError(f"{label} has actions of shape {acts.shape[1:]}, {expects} expects {action_space.shape}")
+    if isinstance(action_space, spaces.Discrete):
+        if not np.issubdtype(acts.dtype, np.integer):
+            raise ValueError(f"{label} has actions of dtype {acts.dtype}, {expects} expects integers (Discrete)")
+        low, high = int(action_space.start), int(action_space.start + action_space.n - 1)
+        outside = (acts < low) | (acts > high)
+        if outside.any():
+            step = int(np.argmax(outside))
+            raise ValueError(
+                f"{label} has action {int(acts[step])} at step {step}, {expects} expects integers in [{low}, {high}]"
+            )
