@@ -24,6 +24,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from sb3_hgail.baselines import METHODS
+
 CONFIG = Path(__file__).resolve().parent.parent / "zoo_configs" / "hgail.yml"
 ZOO_ONLY_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_wrapper", "callback", "frame_stack")
 
@@ -68,24 +70,18 @@ def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any
 def run(method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], n_eval: int) -> dict[str, Any]:
     """One training run and its evaluation."""
     import torch as th
-    from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
 
-    from sb3_hgail import HierGAIL
+    from sb3_hgail.baselines import train_method
 
     th.set_num_threads(1)
     hyperparameters = {**task_hyperparameters(task), **overrides}
-    n_envs, policy = hyperparameters.pop("n_envs", 1), hyperparameters.pop("policy", "MlpPolicy")
+    n_envs = hyperparameters.pop("n_envs", 1)
     for key in ZOO_ONLY_KEYS:
         hyperparameters.pop(key, None)
     env = make_vec_env(task, n_envs=n_envs, seed=seed)
     start = time.perf_counter()
-    if method == "ppo":
-        ppo_keys = set(PPO.__init__.__code__.co_varnames)
-        model = PPO(policy, env, seed=seed, **{k: v for k, v in hyperparameters.items() if k in ppo_keys})
-    else:
-        model = HierGAIL(policy, env, seed=seed, **hyperparameters)
-    model.learn(timesteps)
+    model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
     train_seconds = time.perf_counter() - start
     return {
         "method": method,
@@ -100,7 +96,19 @@ def run(method: str, task: str, seed: int, timesteps: int, overrides: dict[str, 
         "steps_per_second": timesteps / train_seconds,
         "peak_memory_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         **evaluate(model, task, n_eval, seed=10_000 + seed),
+        **(subtasks(model, task, n_eval, seed=20_000 + seed) if hasattr(model, "transition") else {}),
     }
+
+
+def subtasks(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any]:
+    """Sub-task discovery scores of a latent model over ``n_episodes`` deterministic episodes (toy cars only)."""
+    from sb3_hgail.common.subtasks import subtask_scores
+    from sb3_hgail.plot_latent import latent_episode
+
+    episodes = [latent_episode(model, task, seed + i) for i in range(n_episodes)]
+    if "pushing_right" not in episodes[0] or np.isnan(episodes[0]["pushing_right"]).all():
+        return {}
+    return {"subtasks": subtask_scores(episodes)}
 
 
 def versions() -> dict[str, str]:
@@ -136,6 +144,9 @@ def summarize(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "train_seconds_mean": float(np.mean([r["train_seconds"] for r in mine])),
             "peak_memory_mb_max": float(np.max([r["peak_memory_mb"] for r in mine])),
         }
+        if all("subtasks" in r for r in mine):
+            for key in ("threshold_accuracy", "nmi", "switches_per_episode"):
+                summary[method][f"subtask_{key}_mean"] = float(np.mean([r["subtasks"][key] for r in mine]))
     if "hgail" in summary and "ppo" in summary:
         summary["hgail_over_ppo_time_ratio"] = summary["hgail"]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
     return summary
@@ -147,18 +158,19 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seeds", type=int, default=3, help="number of seeds (0, 1, ...)")
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--timesteps", type=float, default=None, help="budget per run (default: the config's n_timesteps)")
+    parser.add_argument("--method", nargs="+", default=["hgail"], choices=METHODS, help="methods to train and evaluate")
     parser.add_argument("--ppo", action="store_true", help="also train plain PPO on the same settings, for the cost ratio")
     parser.add_argument(
         "--hyperparams", type=json.loads, default={}, help="JSON overrides of the config, e.g. '{\"mi_coef\": 0.5}'"
     )
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2, help="runs in parallel (one core each)")
+    parser.add_argument("--tag", default="", help="suffix of the results file name, e.g. '-baselines'")
     parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the results file")
     args = parser.parse_args(argv)
     timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
-    jobs = [("hgail", s) for s in range(args.first_seed, args.first_seed + args.seeds)]
-    if args.ppo:
-        jobs += [("ppo", s) for s in range(args.first_seed, args.first_seed + args.seeds)]
+    methods = list(dict.fromkeys([*args.method, *(["ppo"] if args.ppo else [])]))
+    jobs = [(m, s) for m in methods for s in range(args.first_seed, args.first_seed + args.seeds)]
     runs: list[dict[str, Any]] = []
     # A fresh process per run, so that each run's time and peak memory are its own.
     with ProcessPoolExecutor(args.workers, mp_context=mp.get_context("spawn"), max_tasks_per_child=1) as pool:
@@ -181,7 +193,7 @@ def main(argv: list[str] | None = None) -> None:
         "runs": sorted(runs, key=lambda r: (r["method"], r["seed"])),
     }
     args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / f"{args.task}.json"
+    path = args.out / f"{args.task}{args.tag}.json"
     path.write_text(json.dumps(report, indent=2))
     print(json.dumps(report["summary"], indent=2))
     print(f"wrote {path}")

@@ -57,3 +57,47 @@ def test_latent_plot_records_an_episode(tmp_path, toy_car_demos):
     # The plotted latents are those predict() carried: replaying them gives the same actions.
     actions, _ = model.predict(np.concatenate([episode["observation"], episode["latent"]], axis=1), deterministic=True)
     np.testing.assert_array_equal(actions, episode["action"].ravel())
+
+
+@pytest.mark.parametrize("method", ["bc", "gail", "cvae", "cvae_t2m", "ppo"])
+def test_each_baseline_trains_and_acts(method):
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from sb3_hgail.baselines import train_method
+    from sb3_hgail.benchmark import evaluate
+
+    env = make_vec_env("MountainToyCar-v1", n_envs=1, seed=0)
+    hyperparameters = {**TINY, "pretrain_epochs": 2, "bc_epochs": 1}
+    if method in ("ppo", "gail", "bc"):
+        hyperparameters = {"n_steps": 64, "batch_size": 32, "n_epochs": 1, "policy_kwargs": {"net_arch": [8]}, "bc_epochs": 1}
+    model = train_method(method, "MountainToyCar-v1", env, seed=0, timesteps=128, hyperparameters=hyperparameters)
+    result = evaluate(model, "MountainToyCar-v1", n_episodes=1, seed=0)
+    assert result["episodes"] == 1 and result["return_mean"] == -result["length_mean"]
+
+
+def test_cvae_acts_with_latents_drawn_afresh(toy_car_demos):
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from sb3_hgail.baselines import train_method
+
+    env = make_vec_env("MountainToyCar-v1", n_envs=1, seed=0)
+    model = train_method(
+        "cvae", "MountainToyCar-v1", env, 0, 0, {**TINY, "pretrain_epochs": 1, "demonstrations": toy_car_demos}
+    )
+    obs = np.full((1000, 1), -0.5, dtype=np.float32)
+    _, latents = model.predict(obs, state=np.full((1000, 1), 3.0, dtype=np.float32))
+    assert abs(latents.mean()) < 0.15 and 0.85 < latents.std() < 1.15, "c_t ~ N(0, 1), whatever c_t-1 was"
+
+
+def test_subtask_scores_on_known_latents():
+    from sb3_hgail.common.subtasks import subtask_scores
+
+    truth = np.array([0, 0, 1, 1, 1, 0], dtype=float)
+    perfect = {"latent": (truth * 2 - 1).reshape(-1, 1), "pushing_right": truth}
+    flipped = {"latent": (1 - 2 * truth).reshape(-1, 1), "pushing_right": truth}
+    scores = subtask_scores([perfect, flipped])
+    assert scores["true_switches_per_episode"] == 2.0
+    assert scores["threshold_accuracy"] == 0.5 and scores["nmi"] < 1e-9, "opposite codings in two episodes separate nothing"
+    scores = subtask_scores([perfect, perfect])
+    assert scores["threshold_accuracy"] == 1.0 and scores["nmi"] == pytest.approx(1.0)
+    assert scores["switches_per_episode"] == 2.0 and scores["latent_high_means_right"]

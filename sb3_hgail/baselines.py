@@ -1,0 +1,90 @@
+"""
+The methods the benchmark compares, each built from the library that provides it: HierGAIL and the CVAE
+baselines from this package, PPO from SB3, BC and GAIL from imitation.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import VecEnv
+
+from sb3_hgail.hgail import HierGAIL
+from sb3_hgail.hgail.networks import initial_latents
+
+METHODS = ("hgail", "ppo", "bc", "gail", "cvae", "cvae_t2m")
+
+
+class MarginalLatents:
+    """Stands in for T to act as the CVAE does: c_t drawn afresh from r = N(0, I) each step (its mean, 0, if deterministic)."""
+
+    def __init__(self, latent_dim: int):
+        self.latent_dim = latent_dim
+
+    def next_latents(self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng) -> np.ndarray:
+        return initial_latents(len(observations), self.latent_dim, "normal", rng, deterministic)
+
+
+def _ppo_arguments(hyperparameters: dict[str, Any]) -> dict[str, Any]:
+    ppo_keys = set(PPO.__init__.__code__.co_varnames)
+    return {k: v for k, v in hyperparameters.items() if k in ppo_keys}
+
+
+def train_method(method: str, task: str, env: VecEnv, seed: int, timesteps: int, hyperparameters: dict[str, Any]) -> Any:
+    """Train ``method`` on ``env`` for ``timesteps`` env steps; returns an object with SB3's ``predict``."""
+    policy = hyperparameters.pop("policy", "MlpPolicy")
+    bc_epochs = hyperparameters.pop("bc_epochs", 50)
+    if method == "hgail":
+        return HierGAIL(policy, env, seed=seed, **hyperparameters).learn(timesteps)
+    if method in ("cvae", "cvae_t2m"):
+        # The CVAE pre-training of HierGAIL alone (no env steps): Q encodes, the policy decodes, T is fitted after.
+        model = HierGAIL(policy, env, seed=seed, **hyperparameters).learn(0)
+        if method == "cvae":
+            model.transition = MarginalLatents(model.latent_dim)
+        return model
+    if method == "ppo":
+        return PPO(policy, env, seed=seed, **_ppo_arguments(hyperparameters)).learn(timesteps)
+    if method in ("bc", "gail"):
+        return _train_imitation(method, task, env, seed, timesteps, bc_epochs, hyperparameters)
+    raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
+
+
+def _train_imitation(
+    method: str, task: str, env: VecEnv, seed: int, timesteps: int, bc_epochs: int, hyperparameters: dict[str, Any]
+) -> Any:
+    from imitation.algorithms import bc
+    from imitation.algorithms.adversarial.gail import GAIL
+    from imitation.data import rollout
+    from imitation.rewards.reward_nets import BasicRewardNet
+    from imitation.util.networks import RunningNorm
+
+    from sb3_hgail.demos import load
+
+    rng = np.random.default_rng(seed)
+    demonstrations = load(hyperparameters.get("demonstrations"), task)
+    if method == "bc":
+        trainer = bc.BC(
+            observation_space=env.observation_space,
+            action_space=env.action_space,
+            demonstrations=rollout.flatten_trajectories(demonstrations),
+            rng=rng,
+        )
+        trainer.train(n_epochs=bc_epochs, progress_bar=False)
+        return trainer.policy
+    learner = PPO("MlpPolicy", env, seed=seed, **_ppo_arguments(hyperparameters))
+    reward_net = BasicRewardNet(env.observation_space, env.action_space, normalize_input_layer=RunningNorm)
+    trainer = GAIL(
+        demonstrations=demonstrations,
+        demo_batch_size=learner.n_steps * env.num_envs // 4,
+        gen_replay_buffer_capacity=learner.n_steps * env.num_envs,
+        n_disc_updates_per_round=4,
+        venv=env,
+        gen_algo=learner,
+        reward_net=reward_net,
+        # The toy cars end at the goal; imitation refuses variable horizons unless told, as its docs explain.
+        allow_variable_horizon=True,
+    )
+    trainer.train(timesteps)
+    return learner

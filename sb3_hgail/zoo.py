@@ -1,0 +1,141 @@
+"""
+HierGAIL in the RL Baselines3 Zoo: registration into rl-zoo3's algorithm and sampler tables, and the defaults
+that ``python -m sb3_hgail.train`` and ``python -m sb3_hgail.enjoy`` add to rl-zoo3's own command lines.
+
+rl-zoo3 looks algorithms up by name in one ``ALGOS`` dict (imported by ``rl_zoo3``, ``rl_zoo3.train``,
+``rl_zoo3.exp_manager`` and ``rl_zoo3.enjoy``) and hyperparameter samplers in ``HYPERPARAMS_SAMPLER``, so adding
+entries there before its ``train()`` or ``enjoy()`` parses the command line is all it takes; the zoo's own
+algorithms stay where they are.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import optuna
+import rl_zoo3
+import rl_zoo3.enjoy
+import rl_zoo3.exp_manager
+import rl_zoo3.hyperparams_opt
+import rl_zoo3.train
+import rl_zoo3.utils
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
+
+import sb3_hgail  # noqa: F401  (registers the compound-task envs, so --gym-packages is not needed)
+from sb3_hgail.hgail import HierGAIL
+
+ALGO_NAME = "hgail"
+# The repository's config, found from the package as the benchmark finds it (an editable install or a checkout).
+DEFAULT_CONFIG = Path(__file__).resolve().parent.parent / "zoo_configs" / "hgail.yml"
+# Where rl-zoo3's train writes runs by default, which its enjoy does not look in by default.
+DEFAULT_LOG_FOLDER = "logs"
+
+# The modules that import rl-zoo3's algorithm table by name.
+_ALGO_TABLES = (rl_zoo3, rl_zoo3.utils, rl_zoo3.train, rl_zoo3.exp_manager, rl_zoo3.enjoy)
+
+
+def sample_hgail_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """
+    Optuna sampler for HierGAIL: its own coefficients and the PPO settings they interact with most.
+
+    The names of the sampled parameters are the constructor's, so a trial's ``params`` are its hyperparameters.
+    Everything not sampled keeps the value of the yaml entry.
+
+    :param trial: the optuna trial to sample from
+    :param n_actions: size of a continuous action (unused; part of rl-zoo3's sampler signature)
+    :param n_envs: number of training envs (unused)
+    :param additional_args: rl-zoo3's extra sampler arguments (unused)
+    :return: keyword arguments for :class:`HierGAIL`
+    """
+    return {
+        "mi_coef": trial.suggest_float("mi_coef", 0.01, 1.0, log=True),
+        "kl_limit": trial.suggest_float("kl_limit", 0.1, 5.0, log=True),
+        "learning_rate": trial.suggest_float("learning_rate", 1e-5, 3e-3, log=True),
+        "n_steps": trial.suggest_categorical("n_steps", [64, 128, 256, 512, 1024]),
+        "pretrain_kl_coef": trial.suggest_float("pretrain_kl_coef", 0.01, 1.0, log=True),
+    }
+
+
+def convert_hgail_params(sampled_params: dict[str, Any]) -> dict[str, Any]:
+    """The hyperparameters of a stored trial (``--trial-id``): the sampler already uses the constructor's names."""
+    return dict(sampled_params)
+
+
+def register(name: str = ALGO_NAME, algo: type[BaseAlgorithm] = HierGAIL) -> None:
+    """
+    Make ``algo`` available to rl-zoo3 as ``--algo name``, with :func:`sample_hgail_params` for ``-optimize``.
+
+    Registering again is harmless. The zoo's own algorithms are left as they are.
+
+    :param name: the name to give on rl-zoo3's ``--algo``
+    :param algo: the algorithm class
+    """
+    for module in _ALGO_TABLES:
+        module.ALGOS[name] = algo
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[name] = sample_hgail_params
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[name] = convert_hgail_params
+    if not issubclass(rl_zoo3.train.ExperimentManager, LatentExperimentManager):
+        rl_zoo3.train.ExperimentManager = LatentExperimentManager
+
+
+def is_latent_algo(name: str) -> bool:
+    """Whether rl-zoo3's ``--algo name`` is HierGAIL or a subclass of it."""
+    algo = rl_zoo3.utils.ALGOS.get(name)
+    return isinstance(algo, type) and issubclass(algo, HierGAIL)
+
+
+class _EvalLatentSlot(VecEnvWrapper):
+    """
+    A pass-through wrapper that gives an evaluation env the same wrapper depth as HierGAIL's training env.
+
+    SB3's ``sync_envs_normalization`` walks the training and evaluation wrappers in step; HierGAIL's training
+    env has its task-transition wrapper outside ``VecNormalize``, which the evaluation env (acting through
+    ``HierGAIL.predict``, which steps T itself) does not need. Without this slot the walk compares
+    ``VecNormalize`` with the bare ``VecEnv`` and fails as soon as ``normalize`` is set.
+    """
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_wait(self):
+        return self.venv.step_wait()
+
+
+class LatentExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
+    """rl-zoo3's experiment manager, with evaluation envs that line up with HierGAIL's training env."""
+
+    def create_envs(self, n_envs: int, eval_env: bool = False, no_log: bool = False) -> VecEnv:
+        env = super().create_envs(n_envs, eval_env=eval_env, no_log=no_log)
+        if eval_env and is_latent_algo(self.algo):
+            env = _EvalLatentSlot(env)
+        return env
+
+
+def _option(argv: Sequence[str], *names: str) -> str | None:
+    """The value of the option ``names`` on ``argv`` as argparse reads it (abbreviations and ``--x=y`` included)."""
+    parser = argparse.ArgumentParser(add_help=False)
+    parser.add_argument(*names, dest="value", default=None)
+    return parser.parse_known_args(list(argv))[0].value
+
+
+def train_argv(argv: Sequence[str]) -> list[str]:
+    """rl-zoo3 train's command line with ``--conf-file zoo_configs/hgail.yml`` added for HierGAIL when none is given."""
+    argv = list(argv)
+    if is_latent_algo(_option(argv, "--algo") or "ppo") and _option(argv, "-conf", "--conf-file") is None:
+        argv += ["--conf-file", str(DEFAULT_CONFIG)]
+    return argv
+
+
+def enjoy_argv(argv: Sequence[str]) -> list[str]:
+    """
+    rl-zoo3 enjoy's command line with ``-f logs`` added for HierGAIL when no folder is given: rl-zoo3 would look
+    in ``rl-trained-agents`` and then on the Hugging Face hub, which holds no HierGAIL agents.
+    """
+    argv = list(argv)
+    if is_latent_algo(_option(argv, "--algo") or "ppo") and _option(argv, "-f", "--folder") is None:
+        argv += ["-f", DEFAULT_LOG_FOLDER]
+    return argv
