@@ -1,0 +1,95 @@
+"""
+The results table: every results file of ``python -m sb3_hgail.benchmark`` beside the paper's Table 1.
+
+    python -m sb3_hgail.results_table results/        # writes results/table.md and results/table.csv
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+# Lee & Seo (ICML 2020), Table 1: (average return, std, success rate) over 100 episodes.
+PAPER = {
+    "MountainToyCar-v1": {
+        "gail": (-200.0, 0.0, 0.00),
+        "bc": (-200.0, 0.0, 0.00),
+        "hgail": (-151.43, 4.28, 1.00),
+        "cvae": (-200.0, 0.0, 0.00),
+        "cvae_t2m": (-149.48, 35.34, 0.87),
+    },
+    "MountainToyCarContinuous-v1": {
+        "gail": (-2.72, 1.33, 0.00),
+        "bc": (-14.34, 4.94, 0.00),
+        "hgail": (91.94, 1.78, 1.00),
+        "cvae": (-32.65, 0.83, 0.00),
+        "cvae_t2m": (90.48, 9.70, 0.98),
+    },
+}
+NAMES = {"hgail": "HierGAIL", "ppo": "PPO (env reward)", "bc": "BC", "gail": "GAIL", "cvae": "CVAE", "cvae_t2m": "CVAE+T2M"}
+
+
+def _fmt(value: float | None, spec: str = ".2f") -> str:
+    return "" if value is None else format(value, spec)
+
+
+def rows(results: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    table = []
+    for report in results:
+        task, summary = report["task"], report["summary"]
+        for method in [m for m in NAMES if m in summary]:
+            runs = [r for r in report["runs"] if r["method"] == method]
+            s = summary[method]
+            paper = PAPER.get(task, {}).get(method)
+            overhead = s["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"] if "ppo" in summary else None
+            table.append(
+                {
+                    "task": task,
+                    "method": NAMES[method],
+                    "seeds": len(runs),
+                    "env steps": runs[0]["timesteps"] if method not in ("bc", "cvae", "cvae_t2m") else 0,
+                    "success per seed": " / ".join(f"{x:.2f}" for x in s["success_rate_per_seed"]),
+                    "return (mean over seeds)": f"{s['return_mean']:.2f}",
+                    "return std across seeds": f"{s['return_std_across_seeds']:.2f}",
+                    "paper return": "" if paper is None else f"{paper[0]:.2f} +- {paper[1]:.2f}",
+                    "paper success": "" if paper is None else f"{paper[2]:.2f}",
+                    "train s": f"{s['train_seconds_mean']:.0f}",
+                    "peak MB": f"{s['peak_memory_mb_max']:.0f}",
+                    "time / PPO": _fmt(overhead if method in ("hgail", "gail") else None),
+                    "sub-task acc": _fmt(s.get("subtask_threshold_accuracy_mean")),
+                    "sub-task NMI": _fmt(s.get("subtask_nmi_mean")),
+                    "switches / episode": _fmt(s.get("subtask_switches_per_episode_mean"), ".1f"),
+                    "results file": report["file"],
+                }
+            )
+    return table
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m sb3_hgail.results_table", description=__doc__.split("\n\n")[0])
+    parser.add_argument("folder", type=Path, nargs="?", default=Path("results"))
+    args = parser.parse_args(argv)
+    results = []
+    for path in sorted(args.folder.glob("*.json")):
+        report = json.loads(path.read_text())
+        report["file"] = path.name
+        results.append(report)
+    table = rows(results)
+    if not table:
+        raise SystemExit(f"no results files in {args.folder}")
+    header = list(table[0])
+    lines = ["| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    lines += ["| " + " | ".join(str(row[h]) for h in header) + " |" for row in table]
+    (args.folder / "table.md").write_text("\n".join(lines) + "\n")
+    with open(args.folder / "table.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=header)
+        writer.writeheader()
+        writer.writerows(table)
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
