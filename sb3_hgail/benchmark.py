@@ -170,7 +170,8 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
     methods = list(dict.fromkeys([*args.method, *(["ppo"] if args.ppo else [])]))
-    jobs = [(m, s) for m in methods for s in range(args.first_seed, args.first_seed + args.seeds)]
+    # Seed-major order, so that HierGAIL and PPO of a seed run side by side under the same load.
+    jobs = [(m, s) for s in range(args.first_seed, args.first_seed + args.seeds) for m in methods]
     runs: list[dict[str, Any]] = []
     # A fresh process per run, so that each run's time and peak memory are its own.
     with ProcessPoolExecutor(args.workers, mp_context=mp.get_context("spawn"), max_tasks_per_child=1) as pool:

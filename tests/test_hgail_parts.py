@@ -129,3 +129,22 @@ def test_initial_latents():
     assert not initial_latents(3, 1, "normal", rng, deterministic=True).any()
     with pytest.raises(ValueError, match="initial_latent='beta'"):
         initial_latents(1, 1, "beta", rng)
+
+
+def test_cvae_pretraining_encodes_the_sub_task_in_the_latent(toy_car_demos):
+    """Q (encoder) and the policy (decoder) fitted to demonstrations: the loss falls and c separates the two pushes."""
+    from stable_baselines3.common.policies import ActorCriticPolicy
+
+    from sb3_hgail.common.cvae import train_cvae
+    from sb3_hgail.common.expert import expert_data
+
+    th.manual_seed(0)
+    expert = expert_data(toy_car_demos, "MountainToyCar-v1", spaces.Box(-1.2, 0.6, (1,)), DISCRETE)
+    policy = ActorCriticPolicy(spaces.Box(-np.inf, np.inf, (2,)), DISCRETE, lambda _: 3e-4, net_arch=[32, 32])
+    q = Posterior(1, DISCRETE, 1, [32, 32])
+    losses = train_cvae(policy, q, expert, epochs=30, kl_coef=0.1)
+    assert losses[-1] < 0.5 * losses[0]
+    with th.no_grad():
+        codes = q(th.as_tensor(expert.observations), th.as_tensor(expert.actions)).mean[:, 0].numpy()
+    left, right = codes[expert.actions == 0], codes[expert.actions == 2]
+    assert left.max() < right.min() or right.max() < left.min(), "pushing left and right get disjoint codes"
