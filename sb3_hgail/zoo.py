@@ -4,14 +4,17 @@ that ``python -m sb3_hgail.train`` and ``python -m sb3_hgail.enjoy`` add to rl-z
 
 rl-zoo3 looks algorithms up by name in one ``ALGOS`` dict (imported by ``rl_zoo3``, ``rl_zoo3.train``,
 ``rl_zoo3.exp_manager`` and ``rl_zoo3.enjoy``) and hyperparameter samplers in ``HYPERPARAMS_SAMPLER``, so adding
-entries there before its ``train()`` or ``enjoy()`` parses the command line is all it takes; the zoo's own
-algorithms stay where they are.
+entries there before its ``train()`` or ``enjoy()`` parses the command line is what puts HierGAIL in the zoo;
+the zoo's own algorithms stay where they are. One more piece, :class:`LatentExperimentManager`, lines rl-zoo's
+evaluation envs up with HierGAIL's training env (see there).
 """
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+import contextlib
+import warnings
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -67,7 +70,9 @@ def convert_hgail_params(sampled_params: dict[str, Any]) -> dict[str, Any]:
 
 def register(name: str = ALGO_NAME, algo: type[BaseAlgorithm] = HierGAIL) -> None:
     """
-    Make ``algo`` available to rl-zoo3 as ``--algo name``, with :func:`sample_hgail_params` for ``-optimize``.
+    Make ``algo`` available to rl-zoo3 as ``--algo name``, with :func:`sample_hgail_params` for ``-optimize``,
+    and put :class:`LatentExperimentManager` in the place of rl-zoo3 train's ``ExperimentManager`` (it behaves
+    as the zoo's for every algorithm but HierGAIL).
 
     Registering again is harmless. The zoo's own algorithms are left as they are.
 
@@ -113,6 +118,23 @@ class LatentExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         if eval_env and is_latent_algo(self.algo):
             env = _EvalLatentSlot(env)
         return env
+
+    @contextlib.contextmanager
+    def _expected_env_types(self) -> Iterator[None]:
+        # SB3's EvalCallback warns when the training env is not of the evaluation env's type, which for HierGAIL
+        # is by design (only the training env steps T); other algorithms keep the warning.
+        with warnings.catch_warnings():
+            if is_latent_algo(self.algo):
+                warnings.filterwarnings("ignore", message="Training and eval env are not of the same type")
+            yield
+
+    def learn(self, model: BaseAlgorithm) -> None:
+        with self._expected_env_types():
+            super().learn(model)
+
+    def objective(self, trial: optuna.Trial) -> float:
+        with self._expected_env_types():
+            return super().objective(trial)
 
 
 def _option(argv: Sequence[str], *names: str) -> str | None:

@@ -1,4 +1,12 @@
 # HierGAIL hyperparameters in rl-zoo's format. `python -m sb3_hgail.benchmark` reads them too.
+#
+#   python -m sb3_hgail.train --algo hgail --env MountainToyCar-v1    (this file is the default --conf-file)
+#
+# Keys other than rl-zoo's own (n_timesteps, policy, n_envs, normalize, env_wrapper, callback, ...) go to
+# HierGAIL's constructor. `demonstrations: null` takes the demonstrations bundled for the env id (the two toy
+# cars only); every other entry names a folder written by imitation.data.serialize.save (docs/demos.md),
+# relative to the directory the command runs from. No demonstrations ship for those tasks: make or bring
+# them first, or point the entry elsewhere with `-params demonstrations:"'/path/to/demos'"`. See docs/zoo.md.
 MountainToyCar-v1:
   n_timesteps: !!float 5e5
   policy: 'MlpPolicy'
@@ -16,6 +24,14 @@ MountainToyCar-v1:
   pretrain_epochs: 50
   pretrain_kl_coef: 0.1
   policy_kwargs: "dict(net_arch=[64, 64])"
+  # Added for the zoo commands; none of these changes what is trained.
+  normalize: false
+  env_wrapper: null
+  demonstrations: null
+  callback:
+    - sb3_hgail.callbacks.LatentImageCallback:
+        every_n_rollouts: 10
+    - sb3_hgail.callbacks.HParamCallback
 
 MountainToyCarContinuous-v1:
   n_timesteps: !!float 5e5
@@ -34,3 +50,125 @@ MountainToyCarContinuous-v1:
   pretrain_epochs: 50
   pretrain_kl_coef: 0.1
   policy_kwargs: "dict(net_arch=[64, 64])"
+  # Added for the zoo commands; none of these changes what is trained.
+  normalize: false
+  env_wrapper: null
+  demonstrations: null
+  callback:
+    - sb3_hgail.callbacks.LatentImageCallback:
+        every_n_rollouts: 10
+    - sb3_hgail.callbacks.HParamCallback
+
+# The paper's set-up for Fetch: a four-dimensional latent, CVAE pre-training, 1.2M steps. Observations stay
+# unnormalised: pre-training runs before the first rollout, when VecNormalize has no statistics yet.
+FetchPickAndPlaceFlat-v1:
+  n_timesteps: !!float 1.2e6
+  policy: 'MlpPolicy'
+  n_envs: 8
+  normalize: false
+  env_wrapper: null
+  n_steps: 256
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.98
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  demonstrations: demos/FetchPickAndPlaceFlat-v1
+  latent_dim: 4
+  mi_coef: 0.1
+  kl_limit: 2.0
+  transition_steps: 5
+  pretrain_epochs: 50
+  pretrain_kl_coef: 0.1
+  policy_kwargs: "dict(net_arch=[256, 256])"
+  callback:
+    - sb3_hgail.callbacks.LatentImageCallback:
+        every_n_rollouts: 20
+    - sb3_hgail.callbacks.HParamCallback
+
+# Primitive tasks (the paper's Table 2, 2M steps): rl-zoo's tuned PPO settings for the v4 tasks with HierGAIL's
+# arguments beside them, a one-dimensional latent and no pre-training (the paper pre-trains for Fetch only).
+# Starting points: not yet measured with HierGAIL. The policy keeps SB3's tanh activations.
+HalfCheetah-v5:
+  n_timesteps: !!float 2e6
+  policy: 'MlpPolicy'
+  n_envs: 1
+  normalize: "dict(norm_obs=True, norm_reward=False)"
+  env_wrapper: null
+  batch_size: 64
+  n_steps: 512
+  gamma: 0.98
+  learning_rate: !!float 2.0633e-05
+  ent_coef: 0.000401762
+  clip_range: 0.1
+  n_epochs: 20
+  gae_lambda: 0.92
+  max_grad_norm: 0.8
+  vf_coef: 0.58096
+  demonstrations: demos/HalfCheetah-v5
+  latent_dim: 1
+  mi_coef: 0.1
+  kl_limit: 2.0
+  transition_steps: 5
+  pretrain_epochs: 0
+  policy_kwargs: "dict(log_std_init=-2, ortho_init=False, net_arch=dict(pi=[256, 256], vf=[256, 256]))"
+  callback:
+    - sb3_hgail.callbacks.LatentImageCallback:
+        every_n_rollouts: 50
+    - sb3_hgail.callbacks.HParamCallback
+
+Walker2d-v5:
+  n_timesteps: !!float 2e6
+  policy: 'MlpPolicy'
+  n_envs: 1
+  normalize: "dict(norm_obs=True, norm_reward=False)"
+  env_wrapper: null
+  batch_size: 32
+  n_steps: 512
+  gamma: 0.99
+  learning_rate: !!float 5.05041e-05
+  ent_coef: 0.000585045
+  clip_range: 0.1
+  n_epochs: 20
+  gae_lambda: 0.95
+  max_grad_norm: 1
+  vf_coef: 0.871923
+  demonstrations: demos/Walker2d-v5
+  latent_dim: 1
+  mi_coef: 0.1
+  kl_limit: 2.0
+  transition_steps: 5
+  pretrain_epochs: 0
+  policy_kwargs: "dict(log_std_init=-2, ortho_init=False, net_arch=dict(pi=[256, 256], vf=[256, 256]))"
+  callback:
+    - sb3_hgail.callbacks.LatentImageCallback:
+        every_n_rollouts: 50
+    - sb3_hgail.callbacks.HParamCallback
+
+Hopper-v5:
+  n_timesteps: !!float 2e6
+  policy: 'MlpPolicy'
+  n_envs: 1
+  normalize: "dict(norm_obs=True, norm_reward=False)"
+  env_wrapper: null
+  batch_size: 32
+  n_steps: 512
+  gamma: 0.999
+  learning_rate: !!float 9.80828e-05
+  ent_coef: 0.00229519
+  clip_range: 0.2
+  n_epochs: 5
+  gae_lambda: 0.99
+  max_grad_norm: 0.7
+  vf_coef: 0.835671
+  demonstrations: demos/Hopper-v5
+  latent_dim: 1
+  mi_coef: 0.1
+  kl_limit: 2.0
+  transition_steps: 5
+  pretrain_epochs: 0
+  policy_kwargs: "dict(log_std_init=-2, ortho_init=False, net_arch=dict(pi=[256, 256], vf=[256, 256]))"
+  callback:
+    - sb3_hgail.callbacks.LatentImageCallback:
+        every_n_rollouts: 50
+    - sb3_hgail.callbacks.HParamCallback
