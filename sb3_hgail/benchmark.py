@@ -27,7 +27,10 @@ import yaml
 from sb3_hgail.baselines import METHODS
 
 CONFIG = Path(__file__).resolve().parent.parent / "zoo_configs" / "hgail.yml"
-ZOO_ONLY_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_wrapper", "callback", "frame_stack")
+ZOO_ONLY_KEYS = (
+    "n_timesteps", "policy", "n_envs", "normalize", "env_wrapper", "callback", "frame_stack",
+    "monitor_kwargs", "vec_env_wrapper", "env_kwargs",
+)  # fmt: skip
 
 
 def task_hyperparameters(task: str, config: Path = CONFIG) -> dict[str, Any]:
@@ -37,7 +40,10 @@ def task_hyperparameters(task: str, config: Path = CONFIG) -> dict[str, Any]:
         raise ValueError(f"no hyperparameters for {task!r} in {config}; it has {sorted(entries)}")
     hyperparameters = dict(entries[task])
     if isinstance(hyperparameters.get("policy_kwargs"), str):
-        hyperparameters["policy_kwargs"] = eval(hyperparameters["policy_kwargs"])
+        import torch
+
+        # rl-zoo evaluates policy_kwargs with torch's nn in scope (activation_fn=nn.ReLU).
+        hyperparameters["policy_kwargs"] = eval(hyperparameters["policy_kwargs"], {"nn": torch.nn, "th": torch})
     return hyperparameters
 
 

@@ -167,6 +167,10 @@ class HierGAIL(PPO):
     def _setup_learn(self, total_timesteps: int, *args, **kwargs) -> tuple[int, BaseCallback]:
         total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
         if self.pretrain_epochs > 0 and not self.pretrained:
+            vec_normalize = self.get_vec_normalize_env()
+            if vec_normalize is not None and vec_normalize.training:
+                # Before the first rollout VecNormalize has no statistics; the demonstrations give the first ones.
+                vec_normalize.obs_rms.update(self.expert.observations)
             self.pretrain()
             self._last_obs = self.env.reset()  # the first latents come from the pre-trained T
         return total_timesteps, callback

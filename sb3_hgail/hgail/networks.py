@@ -43,9 +43,13 @@ class GaussianHead(nn.Module):
         self.latent_dim = latent_dim
         self.net = mlp(input_dim, 2 * latent_dim, net_arch)
 
-    def distribution(self, inputs: th.Tensor) -> Independent:
+    def mean_and_std(self, inputs: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
         mean, log_std = self.net(inputs).chunk(2, dim=-1)
-        return Independent(Normal(mean, log_std.clamp(LOG_STD_MIN, LOG_STD_MAX).exp()), 1)
+        return mean, log_std.clamp(LOG_STD_MIN, LOG_STD_MAX).exp()
+
+    def distribution(self, inputs: th.Tensor) -> Independent:
+        # Argument validation costs more than the network itself at these sizes.
+        return Independent(Normal(*self.mean_and_std(inputs), validate_args=False), 1, validate_args=False)
 
 
 class TaskTransitionModel(GaussianHead):
@@ -69,11 +73,11 @@ class TaskTransitionModel(GaussianHead):
     ) -> np.ndarray:
         """Draw c_t ~ T(. | c_{t-1}, s_t) for a batch (its mean when ``deterministic``); numpy in and out."""
         device = next(self.parameters()).device
-        dist = self(th.as_tensor(previous_latents, dtype=th.float32, device=device), th.as_tensor(observations, device=device))
-        mean = dist.mean.cpu().numpy()
+        inputs = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
+        mean, std = (x.cpu().numpy() for x in self.mean_and_std(th.as_tensor(inputs, device=device)))
         if deterministic:
             return mean
-        return mean + dist.stddev.cpu().numpy() * rng.standard_normal(mean.shape).astype(np.float32)
+        return mean + std * rng.standard_normal(mean.shape).astype(np.float32)
 
 
 class Posterior(GaussianHead):
