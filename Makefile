@@ -47,8 +47,8 @@ clean:
 benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag -no-bottleneck --hyperparams '{"kl_limit": 1e9}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag -no-bottleneck --hyperparams '{"kl_limit": 1e9}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag -from-scratch --hyperparams '{"pretrain_epochs": 0}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag -from-scratch --hyperparams '{"pretrain_epochs": 0}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
 	$(PY) -m sb3_hgail.results_table results

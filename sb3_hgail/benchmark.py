@@ -171,7 +171,7 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2, help="runs in parallel (one core each)")
-    parser.add_argument("--tag", default="", help="suffix of the results file name, e.g. '-baselines'")
+    parser.add_argument("--tag", default="", help="suffix of the results file name, written --tag=-name")
     parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the results file")
     args = parser.parse_args(argv)
     timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])

@@ -64,7 +64,8 @@ class HierGAIL(PPO):
     :param transition_lr: learning rate of the task transition model T
     :param disc_epochs: passes over each rollout to train D
     :param posterior_epochs: passes over each rollout to train Q
-    :param transition_steps: full-batch gradient steps on T per iteration (phase 2)
+    :param transition_steps: gradient steps on T per iteration (phase 2)
+    :param transition_batch_size: demonstration steps per gradient step on T
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -95,6 +96,7 @@ class HierGAIL(PPO):
         disc_epochs: int = 1,
         posterior_epochs: int = 2,
         transition_steps: int = 5,
+        transition_batch_size: int = 1024,
         aux_batch_size: int = 256,
         aux_net_arch: list[int] | None = None,
         pretrain_epochs: int = 50,
@@ -118,7 +120,7 @@ class HierGAIL(PPO):
         self.max_importance_weight = max_importance_weight
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
-        self.aux_batch_size = aux_batch_size
+        self.aux_batch_size, self.transition_batch_size = aux_batch_size, transition_batch_size
         self.aux_net_arch = [64, 64] if aux_net_arch is None else list(aux_net_arch)
         self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
         self.pretrain_kl_coef = pretrain_kl_coef
@@ -322,7 +324,9 @@ class HierGAIL(PPO):
         states, labels, previous = self._transition_inputs()
         r = marginal(self.latent_dim, self.device)
         for _ in range(self.transition_steps):
-            stats = transition_loss(self.transition(previous, states), labels, r, self.beta, self.kl_limit)
+            batch = th.randint(len(states), (min(self.transition_batch_size, len(states)),), device=self.device)
+            dist = self.transition(previous[batch], states[batch])
+            stats = transition_loss(dist, labels[batch], r, self.beta, self.kl_limit)
             self.transition.optimizer.zero_grad()
             stats.loss.backward()
             self.transition.optimizer.step()
