@@ -45,6 +45,8 @@ clean:
 
 # The committed results in results/ were made by these commands (hours of CPU; see docs/benchmarks.md).
 benchmark: $(STAMP)
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --ppo --workers 2 --tag=-cost
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --ppo --workers 2 --tag=-cost
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'

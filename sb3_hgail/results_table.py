@@ -40,6 +40,7 @@ def rows(results: list[dict[str, Any]]) -> list[dict[str, Any]]:
     table = []
     for report in results:
         task, summary = report["task"], report["summary"]
+        tag = report["file"].removesuffix(".json").removeprefix(task).lstrip("-")
         for method in [m for m in NAMES if m in summary]:
             runs = [r for r in report["runs"] if r["method"] == method]
             s = summary[method]
@@ -48,7 +49,7 @@ def rows(results: list[dict[str, Any]]) -> list[dict[str, Any]]:
             table.append(
                 {
                     "task": task,
-                    "method": NAMES[method],
+                    "method": NAMES[method] + (f" ({tag})" if tag else ""),
                     "seeds": len(runs),
                     "env steps": runs[0]["timesteps"] if method not in ("bc", "cvae", "cvae_t2m") else 0,
                     "success per seed": " / ".join(f"{x:.2f}" for x in s["success_rate_per_seed"]),

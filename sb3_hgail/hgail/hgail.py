@@ -65,7 +65,8 @@ class HierGAIL(PPO):
     :param disc_epochs: passes over each rollout to train D
     :param posterior_epochs: passes over each rollout to train Q
     :param transition_steps: gradient steps on T per iteration (phase 2)
-    :param transition_batch_size: demonstration steps per gradient step on T
+    :param transition_batch_size: demonstration steps per gradient step on T; ``None`` uses them all (the
+        measured default; a minibatch of 1024 is faster but lost a seed of three on MountainToyCar-v1)
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -96,7 +97,7 @@ class HierGAIL(PPO):
         disc_epochs: int = 1,
         posterior_epochs: int = 2,
         transition_steps: int = 5,
-        transition_batch_size: int = 1024,
+        transition_batch_size: int | None = None,
         aux_batch_size: int = 256,
         aux_net_arch: list[int] | None = None,
         pretrain_epochs: int = 50,
@@ -324,7 +325,9 @@ class HierGAIL(PPO):
         states, labels, previous = self._transition_inputs()
         r = marginal(self.latent_dim, self.device)
         for _ in range(self.transition_steps):
-            batch = th.randint(len(states), (min(self.transition_batch_size, len(states)),), device=self.device)
+            batch = slice(None)
+            if self.transition_batch_size is not None:
+                batch = th.randint(len(states), (min(self.transition_batch_size, len(states)),), device=self.device)
             dist = self.transition(previous[batch], states[batch])
             stats = transition_loss(dist, labels[batch], r, self.beta, self.kl_limit)
             self.transition.optimizer.zero_grad()
