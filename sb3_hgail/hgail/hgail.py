@@ -66,7 +66,7 @@ class HierGAIL(PPO):
     :param posterior_epochs: passes over each rollout to train Q
     :param transition_steps: gradient steps on T per iteration (phase 2)
     :param transition_batch_size: demonstration steps per gradient step on T; ``None`` uses them all (the
-        measured default; a minibatch of 1024 is faster but lost a seed of three on MountainToyCar-v1)
+        benchmarked default; minibatches are faster but were less reliable across seeds in our runs)
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
