@@ -12,29 +12,9 @@ does for recurrent policies; it is drawn afresh at each episode start. Acting is
 
 from __future__ import annotations
 
-import sys
-from collections.abc import Sequence
+from sb3_hgail.zoo import zoo_main
 
-from sb3_hgail.zoo import enjoy_argv, register
-
-
-def main(argv: Sequence[str] | None = None) -> None:
-    """
-    Run rl-zoo3's ``enjoy()`` on ``argv`` (default: the process's command line).
-
-    :param argv: rl-zoo3 enjoy's arguments, without the program name
-    """
-    import rl_zoo3.enjoy
-
-    register()
-    argv = enjoy_argv(sys.argv[1:] if argv is None else argv)
-    # rl-zoo3's enjoy() reads sys.argv itself; swap it in for the call only.
-    saved, sys.argv = sys.argv, ["python -m sb3_hgail.enjoy", *argv]
-    try:
-        rl_zoo3.enjoy.enjoy()
-    finally:
-        sys.argv = saved
-
+main = zoo_main("enjoy")
 
 if __name__ == "__main__":
     main()

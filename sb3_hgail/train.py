@@ -10,29 +10,9 @@ Every rl-zoo3 flag works as in the zoo (``-n``, ``--eval-freq``, ``--save-freq``
 
 from __future__ import annotations
 
-import sys
-from collections.abc import Sequence
+from sb3_hgail.zoo import zoo_main
 
-from sb3_hgail.zoo import register, train_argv
-
-
-def main(argv: Sequence[str] | None = None) -> None:
-    """
-    Run rl-zoo3's ``train()`` on ``argv`` (default: the process's command line).
-
-    :param argv: rl-zoo3 train's arguments, without the program name
-    """
-    import rl_zoo3.train
-
-    register()
-    argv = train_argv(sys.argv[1:] if argv is None else argv)
-    # rl-zoo3's train() reads sys.argv itself; swap it in for the call only.
-    saved, sys.argv = sys.argv, ["python -m sb3_hgail.train", *argv]
-    try:
-        rl_zoo3.train.train()
-    finally:
-        sys.argv = saved
-
+main = zoo_main("train")
 
 if __name__ == "__main__":
     main()

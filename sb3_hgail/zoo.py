@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import sys
 import warnings
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -161,3 +162,35 @@ def enjoy_argv(argv: Sequence[str]) -> list[str]:
     if is_latent_algo(_option(argv, "--algo") or "ppo") and _option(argv, "-f", "--folder") is None:
         argv += ["-f", DEFAULT_LOG_FOLDER]
     return argv
+
+
+def run_zoo_command(command: Callable[[], Any], program: str, argv: Sequence[str]) -> None:
+    """
+    Run one of rl-zoo3's commands (``train``, ``enjoy``) with HierGAIL registered, on ``argv``.
+
+    :param command: the rl-zoo3 function, which parses ``sys.argv`` itself
+    :param program: the program name to show in its help and errors
+    :param argv: the command's arguments, without the program name
+    """
+    register()
+    # rl-zoo3's commands read sys.argv themselves; swap it in for the call only.
+    saved, sys.argv = sys.argv, [program, *argv]
+    try:
+        command()
+    finally:
+        sys.argv = saved
+
+
+def zoo_main(name: str) -> Callable[[Sequence[str] | None], None]:
+    """
+    The ``main`` of ``python -m sb3_hgail.<name>``, for rl-zoo3's ``train`` or ``enjoy``.
+
+    :param name: ``"train"`` or ``"enjoy"``
+    """
+    prepare_argv = {"train": train_argv, "enjoy": enjoy_argv}[name]
+
+    def main(argv: Sequence[str] | None = None) -> None:
+        command = {"train": rl_zoo3.train.train, "enjoy": rl_zoo3.enjoy.enjoy}[name]
+        run_zoo_command(command, f"python -m sb3_hgail.{name}", prepare_argv(sys.argv[1:] if argv is None else argv))
+
+    return main
