@@ -190,6 +190,7 @@ def zoo_main(name: str) -> Callable[[Sequence[str] | None], None]:
     prepare_argv = {"train": train_argv, "enjoy": enjoy_argv}[name]
 
     def main(argv: Sequence[str] | None = None) -> None:
+        register()  # before the argv is prepared: its defaults depend on what is registered
         command = {"train": rl_zoo3.train.train, "enjoy": rl_zoo3.enjoy.enjoy}[name]
         run_zoo_command(command, f"python -m sb3_hgail.{name}", prepare_argv(sys.argv[1:] if argv is None else argv))
 

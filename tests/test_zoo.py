@@ -300,3 +300,16 @@ def test_optimize_runs_a_study_on_shared_storage(tmp_path):
     model = HierGAIL.load(tmp_path / "best" / "hgail" / "MountainToyCar-v1_1" / "MountainToyCar-v1.zip")
     if best > 0:  # rl-zoo skips loading trial 0 (it tests the id for truth)
         assert model.mi_coef == pytest.approx(study.best_trial.params["mi_coef"])
+
+
+def test_train_command_in_a_fresh_process_uses_the_default_config(tmp_path):
+    """From another directory and a new interpreter: nothing registered beforehand, no --conf-file given."""
+    import subprocess
+    import sys
+
+    command = [sys.executable, "-m", "sb3_hgail.train", "--algo", "hgail", "--env", "MountainToyCar-v1", "-f", "logs",
+               "-n", "64", "--seed", "0", "--eval-freq", "-1", "--num-threads", "1",
+               "-params", "n_envs:1", "n_steps:64", "batch_size:64", "pretrain_epochs:1"]  # fmt: skip
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (tmp_path / "logs" / "hgail" / "MountainToyCar-v1_1" / "MountainToyCar-v1.zip").is_file()
