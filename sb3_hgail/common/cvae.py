@@ -19,8 +19,7 @@ def cvae_loss(
     """(loss, action NLL, KL): c ~ Q(. | s, a) by reparameterisation, then -log pi(a | s, c) + kl_coef * KL(Q || r)."""
     q = posterior(states, actions)
     latents = q.rsample()
-    _, log_prob, _ = policy.evaluate_actions(th.cat([states, latents], dim=1), actions)
-    nll = -log_prob.mean()
+    nll = -policy.get_distribution(th.cat([states, latents], dim=1)).log_prob(actions).mean()
     kl = th.distributions.kl_divergence(q, marginal(latents.shape[1], latents.device)).mean()
     return nll + kl_coef * kl, nll, kl
 

@@ -67,14 +67,18 @@ class TaskTransitionModel(GaussianHead):
     def forward(self, previous_latents: th.Tensor, observations: th.Tensor) -> Independent:
         return self.distribution(th.cat([previous_latents, observations.float()], dim=-1))
 
-    @th.no_grad()
     def next_latents(
         self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
     ) -> np.ndarray:
         """Draw c_t ~ T(. | c_{t-1}, s_t) for a batch (its mean when ``deterministic``); numpy in and out."""
-        device = next(self.parameters()).device
-        inputs = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
-        mean, std = (x.cpu().numpy() for x in self.mean_and_std(th.as_tensor(inputs, device=device)))
+        x = th.as_tensor(np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32))
+        # Called once per env step: the layers' own forward, without nn.Module's call machinery, is much cheaper.
+        with th.inference_mode():
+            for layer in self.net:
+                x = layer.forward(x.to(layer.weight.device) if isinstance(layer, nn.Linear) else x)
+            mean, log_std = x.chunk(2, dim=-1)
+            std = log_std.clamp(LOG_STD_MIN, LOG_STD_MAX).exp()
+        mean, std = mean.cpu().numpy(), std.cpu().numpy()
         if deterministic:
             return mean
         return mean + std * rng.standard_normal(mean.shape).astype(np.float32)
