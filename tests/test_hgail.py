@@ -45,19 +45,26 @@ def test_smoke_learn_subproc_vec_env(toy_car_demos):
     tiny_model(env, toy_car_demos).learn(256)
 
 
-def test_smoke_learn_other_box_task():
-    """A Box-action task that is not a toy car, with demonstrations given in memory."""
+@pytest.mark.parametrize("env_id", ["Pendulum-v1", "CartPole-v1"])
+def test_smoke_learn_other_tasks(env_id):
+    """A Box-action and a Discrete-action task that are not toy cars, with demonstrations given in memory."""
     from imitation.data.types import Trajectory
 
-    env = gym.make("Pendulum-v1")
+    env = gym.make(env_id)
     rng = np.random.default_rng(0)
+    obs_dim = env.observation_space.shape[0]
+
+    def actions(n):
+        if isinstance(env.action_space, gym.spaces.Discrete):
+            return rng.integers(0, env.action_space.n, n)
+        return rng.uniform(-2, 2, (n, 1)).astype(np.float32)
+
     demos = [
-        Trajectory(
-            obs=rng.uniform(-1, 1, (21, 3)).astype(np.float32), acts=rng.uniform(-2, 2, (20, 1)), infos=None, terminal=True
-        )
+        Trajectory(obs=rng.uniform(-1, 1, (21, obs_dim)).astype(np.float32), acts=actions(20), infos=None, terminal=True)
         for _ in range(3)
     ]
-    tiny_model(env, demos).learn(128)
+    model = tiny_model(env, demos).learn(128)
+    assert model.num_timesteps == 128 and model.observation_space.shape == (obs_dim + 1,)
 
 
 def test_reward_replaces_env_reward(toy_car_demos):
