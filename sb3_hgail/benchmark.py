@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing as mp
-import platform
 import resource
 import shlex
 import sys
@@ -22,29 +21,22 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from sb3_hgail.baselines import METHODS
-
-CONFIG = Path(__file__).resolve().parent.parent / "zoo_configs" / "hgail.yml"
-ZOO_ONLY_KEYS = (
-    "n_timesteps", "policy", "n_envs", "normalize", "env_wrapper", "callback", "frame_stack",
-    "monitor_kwargs", "vec_env_wrapper", "env_kwargs",
-)  # fmt: skip
+from sb3_hgail.common.config import ZOO_ONLY_KEYS, task_hyperparameters
+from sb3_hgail.demos.manifest import package_versions
 
 
-def task_hyperparameters(task: str, config: Path = CONFIG) -> dict[str, Any]:
-    """The task's entry of the rl-zoo style config, ``policy_kwargs`` evaluated as rl-zoo does."""
-    entries = yaml.safe_load(config.read_text())
-    if task not in entries:
-        raise ValueError(f"no hyperparameters for {task!r} in {config}; it has {sorted(entries)}")
-    hyperparameters = dict(entries[task])
-    if isinstance(hyperparameters.get("policy_kwargs"), str):
-        import torch
+def make_task(task: str, seed: int, overrides: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+    """
+    The task's vectorised env (``n_envs`` of the config, seeded) and the constructor arguments of its config entry
+    (``policy`` included), with ``overrides`` applied and rl-zoo's own keys removed.
+    """
+    from stable_baselines3.common.env_util import make_vec_env
 
-        # rl-zoo evaluates policy_kwargs with torch's nn in scope (activation_fn=nn.ReLU).
-        hyperparameters["policy_kwargs"] = eval(hyperparameters["policy_kwargs"], {"nn": torch.nn, "th": torch})
-    return hyperparameters
+    hyperparameters = {**task_hyperparameters(task), **(overrides or {})}
+    env = make_vec_env(task, n_envs=hyperparameters.pop("n_envs", 1), seed=seed)
+    return env, {k: v for k, v in hyperparameters.items() if k not in ZOO_ONLY_KEYS}
 
 
 def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any]:
@@ -76,16 +68,11 @@ def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any
 def run(method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], n_eval: int) -> dict[str, Any]:
     """One training run and its evaluation."""
     import torch as th
-    from stable_baselines3.common.env_util import make_vec_env
 
     from sb3_hgail.baselines import train_method
 
     th.set_num_threads(1)
-    hyperparameters = {**task_hyperparameters(task), **overrides}
-    n_envs = hyperparameters.pop("n_envs", 1)
-    for key in ZOO_ONLY_KEYS:
-        hyperparameters.pop(key, None)
-    env = make_vec_env(task, n_envs=n_envs, seed=seed)
+    env, hyperparameters = make_task(task, seed, overrides)
     start = time.perf_counter()
     model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
     train_seconds = time.perf_counter() - start
@@ -94,7 +81,7 @@ def run(method: str, task: str, seed: int, timesteps: int, overrides: dict[str, 
         "task": task,
         "seed": seed,
         "timesteps": timesteps,
-        "n_envs": n_envs,
+        "n_envs": env.num_envs,
         "hyperparameters": {
             k: repr(v) if not isinstance(v, int | float | str | bool) else v for k, v in hyperparameters.items()
         },
@@ -115,25 +102,6 @@ def subtasks(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any
     if "pushing_right" not in episodes[0] or np.isnan(episodes[0]["pushing_right"]).all():
         return {}
     return {"subtasks": subtask_scores(episodes)}
-
-
-def versions() -> dict[str, str]:
-    import gymnasium
-    import imitation
-    import stable_baselines3
-    import torch
-
-    import sb3_hgail
-
-    return {
-        "python": platform.python_version(),
-        "torch": torch.__version__,
-        "stable_baselines3": stable_baselines3.__version__,
-        "gymnasium": gymnasium.__version__,
-        "imitation": imitation.__version__,
-        "numpy": np.__version__,
-        "sb3_hgail": sb3_hgail.__version__,
-    }
 
 
 def summarize(runs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -195,7 +163,7 @@ def main(argv: list[str] | None = None) -> None:
         "task": args.task,
         "timesteps": timesteps,
         "eval_episodes": args.eval_episodes,
-        "versions": versions(),
+        "versions": package_versions(),
         "summary": summarize(runs),
         "runs": sorted(runs, key=lambda r: (r["method"], r["seed"])),
     }

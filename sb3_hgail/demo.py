@@ -16,10 +16,9 @@ TASK = "MountainToyCar-v1"
 
 
 def main(argv: list[str] | None = None) -> None:
-    from stable_baselines3.common.env_util import make_vec_env
-
     from sb3_hgail import HierGAIL
-    from sb3_hgail.benchmark import ZOO_ONLY_KEYS, evaluate, task_hyperparameters
+    from sb3_hgail.benchmark import evaluate, make_task
+    from sb3_hgail.common.config import task_hyperparameters
     from sb3_hgail.plot_latent import plot_latent
 
     parser = argparse.ArgumentParser(prog="python -m sb3_hgail.demo", description=__doc__.split("\n\n")[0])
@@ -28,12 +27,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="where the model and the latent plot go")
     args = parser.parse_args(argv)
     th.set_num_threads(1)
-    hyperparameters = task_hyperparameters(TASK)
-    timesteps = int(args.timesteps or hyperparameters["n_timesteps"])
-    env = make_vec_env(TASK, n_envs=hyperparameters.pop("n_envs", 1), seed=args.seed)
+    timesteps = int(args.timesteps or task_hyperparameters(TASK)["n_timesteps"])
+    env, hyperparameters = make_task(TASK, args.seed)
     policy = hyperparameters.pop("policy")
-    for key in ZOO_ONLY_KEYS:
-        hyperparameters.pop(key, None)
     model = HierGAIL(policy, env, seed=args.seed, verbose=0, tensorboard_log=str(args.out / "tb"), **hyperparameters)
     print(f"training HierGAIL on {TASK} from the shipped demonstrations for {timesteps} steps (seed {args.seed})")
     model.learn(timesteps, progress_bar=True)

@@ -16,7 +16,6 @@ import contextlib
 import sys
 import warnings
 from collections.abc import Callable, Iterator, Sequence
-from pathlib import Path
 from typing import Any
 
 import optuna
@@ -30,11 +29,10 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
 import sb3_hgail  # noqa: F401  (registers the compound-task envs, so --gym-packages is not needed)
+from sb3_hgail.common.config import DEFAULT_CONFIG
 from sb3_hgail.hgail import HierGAIL
 
 ALGO_NAME = "hgail"
-# The repository's config, found from the package as the benchmark finds it (an editable install or a checkout).
-DEFAULT_CONFIG = Path(__file__).resolve().parent.parent / "zoo_configs" / "hgail.yml"
 # Where rl-zoo3's train writes runs by default, which its enjoy does not look in by default.
 DEFAULT_LOG_FOLDER = "logs"
 

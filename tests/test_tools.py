@@ -7,7 +7,7 @@ import pytest
 
 from sb3_hgail import HierGAIL
 from sb3_hgail.benchmark import main as benchmark_main
-from sb3_hgail.benchmark import task_hyperparameters
+from sb3_hgail.common.config import task_hyperparameters
 from sb3_hgail.plot_latent import plot_latent
 
 TINY = {
