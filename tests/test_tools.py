@@ -37,7 +37,7 @@ def test_benchmark_writes_results_with_provenance(tmp_path):
     report = json.loads((tmp_path / "MountainToyCar-v1.json").read_text())
     assert report["command"].startswith("python -m sb3_hgail.benchmark --task MountainToyCar-v1")
     assert report["timesteps"] == 64 and report["eval_episodes"] == 2
-    assert {"torch", "stable_baselines3", "gymnasium", "imitation", "sb3_hgail"} <= report["versions"].keys()
+    assert {"python", "torch", "stable-baselines3", "gymnasium", "imitation", "sb3-hgail"} <= report["versions"].keys()
     assert {r["method"] for r in report["runs"]} == {"hgail", "ppo"}
     for run in report["runs"]:
         assert run["seed"] == 0 and 0.0 <= run["success_rate"] <= 1.0 and run["peak_memory_mb"] > 0
