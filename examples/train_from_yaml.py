@@ -27,7 +27,7 @@ SMOKE_TIMESTEPS = 4_096
 ENV_ID = "MountainToyCar-v1"
 
 parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-parser.add_argument("--timesteps", type=int, default=SMOKE_TIMESTEPS, help="training budget (the config has 5e5)")
+parser.add_argument("--timesteps", type=int, default=SMOKE_TIMESTEPS, help="training budget (the config has 1e6)")
 parser.add_argument("--out", type=Path, default=Path("runs/train_from_yaml"), help="folder for everything written")
 args = parser.parse_args()
 

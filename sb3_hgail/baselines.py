@@ -15,6 +15,7 @@ from sb3_hgail.hgail import HierGAIL
 from sb3_hgail.hgail.networks import initial_latents
 
 METHODS = ("hgail", "ppo", "bc", "gail", "cvae", "cvae_t2m")
+OFFLINE_METHODS = ("bc", "cvae", "cvae_t2m")  # trained on the demonstrations alone, with no env steps
 
 
 class MarginalLatents:
@@ -58,6 +59,7 @@ def _train_imitation(
     from imitation.algorithms.adversarial.gail import GAIL
     from imitation.data import rollout
     from imitation.rewards.reward_nets import BasicRewardNet
+    from imitation.util import logger as imitation_logger
     from imitation.util.networks import RunningNorm
 
     from sb3_hgail.demos import load
@@ -85,6 +87,8 @@ def _train_imitation(
         reward_net=reward_net,
         # The toy cars end at the goal; imitation refuses variable horizons unless told, as its docs explain.
         allow_variable_horizon=True,
+        # Its logs go to files in a temporary folder, not to the benchmark's progress output.
+        custom_logger=imitation_logger.configure(format_strs=["log", "csv"]),
     )
     trainer.train(timesteps)
     return learner

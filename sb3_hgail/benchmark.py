@@ -5,6 +5,8 @@ Train, evaluate over 100 episodes as the paper does, and write the results with 
 
 Each run is a separate process, so its wall-clock time and peak memory are its own. With ``--ppo``,
 plain SB3 PPO is trained beside it on the same env, settings and budget, and the cost ratio is reported.
+Beside the results file go the learning curves (``-curves.png``) and the latent plots of the best and the
+median HierGAIL run (``-latent-best.png``, ``-latent-median.png``; their models in ``models/``).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import multiprocessing as mp
 import resource
 import shlex
 import sys
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -22,20 +25,24 @@ from typing import Any
 
 import numpy as np
 
-from sb3_hgail.baselines import METHODS
+from sb3_hgail.baselines import METHODS, OFFLINE_METHODS
 from sb3_hgail.common.config import ZOO_ONLY_KEYS, task_hyperparameters
 from sb3_hgail.demos.manifest import package_versions
 
 
-def make_task(task: str, seed: int, overrides: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+def make_task(
+    task: str, seed: int, overrides: dict[str, Any] | None = None, monitor_dir: str | None = None
+) -> tuple[Any, dict[str, Any]]:
     """
     The task's vectorised env (``n_envs`` of the config, seeded) and the constructor arguments of its config entry
-    (``policy`` included), with ``overrides`` applied and rl-zoo's own keys removed.
+    (``policy`` included), with ``overrides`` applied and rl-zoo's own keys removed. With ``monitor_dir``, each
+    env's ``Monitor`` writes its episodes (return, length, success) there, as SB3's ``results_plotter`` reads them.
     """
     from stable_baselines3.common.env_util import make_vec_env
 
     hyperparameters = {**task_hyperparameters(task), **(overrides or {})}
-    env = make_vec_env(task, n_envs=hyperparameters.pop("n_envs", 1), seed=seed)
+    monitor = {"monitor_dir": monitor_dir, "monitor_kwargs": {"info_keywords": ("is_success",)}} if monitor_dir else {}
+    env = make_vec_env(task, n_envs=hyperparameters.pop("n_envs", 1), seed=seed, **monitor)
     return env, {k: v for k, v in hyperparameters.items() if k not in ZOO_ONLY_KEYS}
 
 
@@ -65,17 +72,42 @@ def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any
     }
 
 
-def run(method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], n_eval: int) -> dict[str, Any]:
-    """One training run and its evaluation."""
+def learning_curve(monitor_dir: str, timesteps: int, n_points: int = 25) -> dict[str, list]:
+    """
+    Return and success of the training episodes (SB3's ``results_plotter`` reading of the Monitor files), averaged
+    over each of ``n_points`` equal spans of env steps; ``None`` where no episode ended in a span.
+    """
+    from stable_baselines3.common.results_plotter import X_TIMESTEPS, load_results, ts2xy
+
+    episodes = load_results(monitor_dir)
+    steps, returns = ts2xy(episodes, X_TIMESTEPS)
+    success = episodes["is_success"].to_numpy(dtype=float) if len(episodes) else np.zeros(0)
+    edges = np.linspace(0, timesteps, n_points + 1)
+    span = np.digitize(steps, edges[1:-1], right=True)  # an episode ending at a span's last step is in it
+    mean = lambda x, i: float(np.mean(x[span == i])) if np.any(span == i) else None  # noqa: E731
+    return {
+        "timesteps": [int(e) for e in edges[1:]],
+        "return_mean": [mean(returns, i) for i in range(n_points)],
+        "success_rate": [mean(success, i) for i in range(n_points)],
+    }
+
+
+def run(
+    method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], n_eval: int, model_path: Path | None
+) -> dict[str, Any]:
+    """One training run and its evaluation; a HierGAIL model is saved to ``model_path``."""
     import torch as th
 
     from sb3_hgail.baselines import train_method
 
     th.set_num_threads(1)
-    env, hyperparameters = make_task(task, seed, overrides)
+    monitor_dir = tempfile.mkdtemp(prefix=f"{method}-{seed}-")
+    env, hyperparameters = make_task(task, seed, overrides, monitor_dir)
     start = time.perf_counter()
     model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
     train_seconds = time.perf_counter() - start
+    if method == "hgail" and model_path is not None:
+        model.save(model_path)
     return {
         "method": method,
         "task": task,
@@ -90,6 +122,7 @@ def run(method: str, task: str, seed: int, timesteps: int, overrides: dict[str, 
         "peak_memory_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         **evaluate(model, task, n_eval, seed=10_000 + seed),
         **(subtasks(model, task, n_eval, seed=20_000 + seed) if hasattr(model, "transition") else {}),
+        **({} if method in OFFLINE_METHODS else {"curve": learning_curve(monitor_dir, timesteps)}),
     }
 
 
@@ -121,9 +154,31 @@ def summarize(runs: list[dict[str, Any]]) -> dict[str, Any]:
         if all("subtasks" in r for r in mine):
             for key in ("threshold_accuracy", "nmi", "switches_per_episode"):
                 summary[method][f"subtask_{key}_mean"] = float(np.mean([r["subtasks"][key] for r in mine]))
-    if "hgail" in summary and "ppo" in summary:
-        summary["hgail_over_ppo_time_ratio"] = summary["hgail"]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
+    for method in ("hgail", "gail"):
+        if method in summary and "ppo" in summary:
+            ratio = summary[method]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
+            summary[f"{method}_over_ppo_time_ratio"] = ratio
     return summary
+
+
+def best_and_median(runs: list[dict[str, Any]], method: str = "hgail") -> dict[str, dict[str, Any]]:
+    """The best and the median run of ``method``, ranked by success rate, then return."""
+    ranked = sorted((r for r in runs if r["method"] == method), key=lambda r: (r["success_rate"], r["return_mean"]))
+    return {"best": ranked[-1], "median": ranked[(len(ranked) - 1) // 2]} if ranked else {}
+
+
+def write_figures(report: dict[str, Any], stem: Path) -> list[Path]:
+    """The learning curves and the latent plots of the best and the median HierGAIL run, beside the results file."""
+    from sb3_hgail import HierGAIL
+    from sb3_hgail.plot_curves import plot_curves
+    from sb3_hgail.plot_latent import plot_latent
+
+    paths = [stem.with_name(stem.name + "-curves.png")]
+    plot_curves(report, paths[0])
+    for rank, r in best_and_median(report["runs"]).items():
+        paths.append(stem.with_name(f"{stem.name}-latent-{rank}.png"))
+        plot_latent(HierGAIL.load(r["model"]), report["task"], paths[-1], seed=20_000 + r["seed"])
+    return paths
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -143,21 +198,30 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the results file")
     args = parser.parse_args(argv)
     timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
+    (args.out / "models").mkdir(parents=True, exist_ok=True)
     methods = list(dict.fromkeys([*args.method, *(["ppo"] if args.ppo else [])]))
     # Seed-major order, so that HierGAIL and PPO of a seed run side by side under the same load.
     jobs = [(m, s) for s in range(args.first_seed, args.first_seed + args.seeds) for m in methods]
     runs: list[dict[str, Any]] = []
+    stem = args.out / f"{args.task}{args.tag}"
+    model_path = lambda m, s: args.out / "models" / f"{stem.name}-{m}-seed{s}.zip" if m == "hgail" else None  # noqa: E731
     # A fresh process per run, so that each run's time and peak memory are its own.
     with ProcessPoolExecutor(args.workers, mp_context=mp.get_context("spawn"), max_tasks_per_child=1) as pool:
-        futures = [pool.submit(run, m, args.task, s, timesteps, args.hyperparams, args.eval_episodes) for m, s in jobs]
+        futures = [
+            pool.submit(run, m, args.task, s, timesteps, args.hyperparams, args.eval_episodes, model_path(m, s))
+            for m, s in jobs
+        ]
         for future in as_completed(futures):
             result = future.result()
+            if result["method"] == "hgail":
+                result["model"] = str(model_path("hgail", result["seed"]))
             runs.append(result)
             print(
                 f"[{len(runs)}/{len(jobs)}] {result['method']} seed {result['seed']}: success {result['success_rate']:.2f}, "
                 f"return {result['return_mean']:.2f} +- {result['return_std']:.2f}, {result['train_seconds']:.0f} s",
                 flush=True,
             )
+    runs.sort(key=lambda r: (r["method"], r["seed"]))
     report = {
         "command": "python -m sb3_hgail.benchmark " + shlex.join(sys.argv[1:] if argv is None else argv),
         "task": args.task,
@@ -165,13 +229,12 @@ def main(argv: list[str] | None = None) -> None:
         "eval_episodes": args.eval_episodes,
         "versions": package_versions(),
         "summary": summarize(runs),
-        "runs": sorted(runs, key=lambda r: (r["method"], r["seed"])),
+        "runs": runs,
     }
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / f"{args.task}{args.tag}.json"
+    path = stem.with_name(stem.name + ".json")
     path.write_text(json.dumps(report, indent=2))
     print(json.dumps(report["summary"], indent=2))
-    print(f"wrote {path}")
+    print(f"wrote {path}", *write_figures(report, stem), sep="\n")
 
 
 if __name__ == "__main__":

@@ -13,21 +13,22 @@ from pathlib import Path
 import torch as th
 
 TASK = "MountainToyCar-v1"
+# Half the benchmark's budget, which solves the task on seed 0 in under 5 minutes (docs/benchmarks.md has the rest).
+DEMO_TIMESTEPS = 500_000
 
 
 def main(argv: list[str] | None = None) -> None:
     from sb3_hgail import HierGAIL
     from sb3_hgail.benchmark import evaluate, make_task
-    from sb3_hgail.common.config import task_hyperparameters
     from sb3_hgail.plot_latent import plot_latent
 
     parser = argparse.ArgumentParser(prog="python -m sb3_hgail.demo", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--timesteps", type=float, default=None, help="training budget (default: zoo_configs/hgail.yml)")
+    parser.add_argument("--timesteps", type=float, default=DEMO_TIMESTEPS, help="training budget")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path("runs/demo"), help="where the model and the latent plot go")
     args = parser.parse_args(argv)
     th.set_num_threads(1)
-    timesteps = int(args.timesteps or task_hyperparameters(TASK)["n_timesteps"])
+    timesteps = int(args.timesteps)
     env, hyperparameters = make_task(TASK, args.seed)
     policy = hyperparameters.pop("policy")
     model = HierGAIL(policy, env, seed=args.seed, verbose=0, tensorboard_log=str(args.out / "tb"), **hyperparameters)

@@ -12,6 +12,8 @@ import json
 from pathlib import Path
 from typing import Any
 
+from sb3_hgail.baselines import OFFLINE_METHODS
+
 # Lee & Seo (ICML 2020), Table 1: (average return, std, success rate) over 100 episodes.
 PAPER = {
     "MountainToyCar-v1": {
@@ -51,7 +53,7 @@ def rows(results: list[dict[str, Any]]) -> list[dict[str, Any]]:
                     "task": task,
                     "method": NAMES[method] + (f" ({tag})" if tag else ""),
                     "seeds": len(runs),
-                    "env steps": runs[0]["timesteps"] if method not in ("bc", "cvae", "cvae_t2m") else 0,
+                    "env steps": 0 if method in OFFLINE_METHODS else runs[0]["timesteps"],
                     "success per seed": " / ".join(f"{x:.2f}" for x in s["success_rate_per_seed"]),
                     "return (mean over seeds)": f"{s['return_mean']:.2f}",
                     "return std across seeds": f"{s['return_std_across_seeds']:.2f}",

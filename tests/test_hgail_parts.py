@@ -71,6 +71,30 @@ def test_transition_model_fits_a_labelled_latent_sequence():
     assert (np.sign(predicted) == labels.numpy()).mean() > 0.95
 
 
+def test_acting_step_follows_every_change_of_the_transition_model():
+    """next_latents (numpy, for speed) draws from the same Gaussian as forward, after training and after a load."""
+    th.manual_seed(0)
+    rng = np.random.default_rng(0)
+    previous, states = rng.uniform(-1, 1, (64, 1)).astype(np.float32), rng.uniform(-1.2, 0.5, (64, 1)).astype(np.float32)
+    t = TaskTransitionModel(1, 1, [16, 16])
+
+    def assert_matches_forward():
+        dist = t(th.as_tensor(previous), th.as_tensor(states))
+        mean, std = dist.mean.detach().numpy(), dist.stddev.detach().numpy()
+        np.testing.assert_allclose(t.next_latents(previous, states, True, rng), mean, atol=1e-5)
+        draws = np.stack([t.next_latents(previous, states, False, rng) for _ in range(400)])
+        np.testing.assert_allclose(draws.mean(0), mean, atol=4 * std.max() / np.sqrt(400) + 1e-5)
+        np.testing.assert_allclose(draws.std(0), std, rtol=0.2)
+
+    assert_matches_forward()
+    before = t.next_latents(previous, states, True, rng)
+    fit(t, lambda: -t(th.as_tensor(previous), th.as_tensor(states)).log_prob(th.ones(64, 1)).mean(), steps=20)
+    assert np.abs(t.next_latents(previous, states, True, rng) - before).max() > 1e-2, "acted with stale weights"
+    assert_matches_forward()
+    t.load_state_dict(TaskTransitionModel(1, 1, [16, 16]).state_dict())
+    assert_matches_forward()
+
+
 def test_beta_rises_when_kl_exceeds_limit_and_falls_to_zero_under_it():
     beta = 0.0
     for _ in range(10):

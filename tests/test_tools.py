@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from sb3_hgail import HierGAIL
+from sb3_hgail.benchmark import best_and_median, learning_curve
 from sb3_hgail.benchmark import main as benchmark_main
 from sb3_hgail.common.config import task_hyperparameters
 from sb3_hgail.plot_latent import plot_latent
@@ -42,10 +43,36 @@ def test_benchmark_writes_results_with_provenance(tmp_path):
     for run in report["runs"]:
         assert run["seed"] == 0 and 0.0 <= run["success_rate"] <= 1.0 and run["peak_memory_mb"] > 0
         assert run["return_mean"] == pytest.approx(-run["length_mean"]), "the env's own return, -1 a step"
+        assert len(run["curve"]["timesteps"]) == len(run["curve"]["return_mean"]) == 25
     summary = report["summary"]
     assert summary["hgail_over_ppo_time_ratio"] == pytest.approx(
         summary["hgail"]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
     )
+    hgail = next(r for r in report["runs"] if r["method"] == "hgail")
+    assert HierGAIL.load(hgail["model"]).num_timesteps == 64
+    for figure in ("curves", "latent-best", "latent-median"):
+        assert (tmp_path / f"MountainToyCar-v1-{figure}.png").stat().st_size > 10_000
+
+
+def test_learning_curve_averages_the_monitored_episodes_of_each_span(tmp_path):
+    from stable_baselines3.common.monitor import ResultsWriter
+
+    writers = [ResultsWriter(str(tmp_path / str(i)), {"t_start": 0.0}, extra_keys=("is_success",)) for i in range(2)]
+    # Two envs, episodes in order of wall time: they end at total env steps 100 and 300 (span 1 of 4), 400 (span 2)
+    # and 700 (span 3); none ends in span 4.
+    for writer, r, t, success in [(0, -100, 1, 1), (1, -200, 2, 0), (0, -100, 3, 1), (1, -300, 4, 1)]:
+        writers[writer].write_row({"r": r, "l": -r, "t": t, "is_success": success})
+    curve = learning_curve(str(tmp_path), timesteps=1200, n_points=4)
+    assert curve["timesteps"] == [300, 600, 900, 1200]
+    assert curve["return_mean"] == [-150.0, -100.0, -300.0, None]
+    assert curve["success_rate"] == [0.5, 1.0, 1.0, None]
+
+
+def test_best_and_median_rank_by_success_then_return():
+    runs = [{"method": "hgail", "seed": s, "success_rate": x, "return_mean": r} for s, x, r in
+            [(0, 1.0, -110), (1, 0.5, -90), (2, 1.0, -100), (3, 0.0, -400)]]  # fmt: skip
+    picked = best_and_median([*runs, {"method": "ppo", "seed": 9, "success_rate": 1.0, "return_mean": 0}])
+    assert picked["best"]["seed"] == 2 and picked["median"]["seed"] == 1
 
 
 def test_latent_plot_records_an_episode(tmp_path, toy_car_demos):

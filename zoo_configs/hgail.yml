@@ -8,7 +8,7 @@
 # relative to the directory the command runs from. No demonstrations ship for those tasks: make or bring
 # them first, or point the entry elsewhere with `-params demonstrations:"'/path/to/demos'"`. See docs/zoo.md.
 MountainToyCar-v1:
-  n_timesteps: !!float 5e5
+  n_timesteps: !!float 1e6
   policy: 'MlpPolicy'
   n_envs: 8
   n_steps: 256
@@ -34,7 +34,7 @@ MountainToyCar-v1:
     - sb3_hgail.callbacks.HParamCallback
 
 MountainToyCarContinuous-v1:
-  n_timesteps: !!float 5e5
+  n_timesteps: !!float 1e6
   policy: 'MlpPolicy'
   n_envs: 8
   n_steps: 256

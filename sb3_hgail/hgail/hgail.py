@@ -72,6 +72,7 @@ class HierGAIL(PPO):
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
         first rollout (the paper's set-up for FetchPickAndPlace); 0 starts from scratch
     :param pretrain_transition_steps: gradient steps on T after the CVAE pre-training
+    :param pretrain_transition_batch_size: demonstration steps per gradient step on T in pre-training (``None``: all)
     :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
     """
@@ -102,6 +103,7 @@ class HierGAIL(PPO):
         aux_net_arch: list[int] | None = None,
         pretrain_epochs: int = 50,
         pretrain_transition_steps: int = 1000,
+        pretrain_transition_batch_size: int | None = 512,
         pretrain_kl_coef: float = 0.1,
         _init_setup_model: bool = True,
         **kwargs: Any,
@@ -124,6 +126,7 @@ class HierGAIL(PPO):
         self.aux_batch_size, self.transition_batch_size = aux_batch_size, transition_batch_size
         self.aux_net_arch = [64, 64] if aux_net_arch is None else list(aux_net_arch)
         self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
+        self.pretrain_transition_batch_size = pretrain_transition_batch_size
         self.pretrain_kl_coef = pretrain_kl_coef
         self.pretrained = False
         # On load, the demonstrations come back from the zip instead.
@@ -192,8 +195,9 @@ class HierGAIL(PPO):
         )
         self.logger.record("pretrain/cvae_loss_first", losses[0])
         self.logger.record("pretrain/cvae_loss_last", losses[-1])
+        # In rounds of transition_steps, each with its dual step on beta, as in training.
         for _ in range(max(1, self.pretrain_transition_steps // self.transition_steps)):
-            self._train_transition()
+            self._train_transition(self.pretrain_transition_batch_size)
         self.pretrained = True
 
     def learn(
@@ -307,7 +311,7 @@ class HierGAIL(PPO):
 
     def train(self) -> None:
         super().train()
-        self._train_transition()
+        self._train_transition(self.transition_batch_size)
 
     def _transition_inputs(self) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         """Demonstration states, their labels c_hat_t = mean of Q, and c_hat_{t-1} within each episode."""
@@ -321,13 +325,13 @@ class HierGAIL(PPO):
         previous[starts] = th.as_tensor(fresh, device=self.device)
         return states, labels, previous
 
-    def _train_transition(self) -> None:
+    def _train_transition(self, batch_size: int | None) -> None:
         states, labels, previous = self._transition_inputs()
         r = marginal(self.latent_dim, self.device)
         for _ in range(self.transition_steps):
             batch = slice(None)
-            if self.transition_batch_size is not None:
-                batch = th.randint(len(states), (min(self.transition_batch_size, len(states)),), device=self.device)
+            if batch_size is not None:
+                batch = th.randint(len(states), (min(batch_size, len(states)),), device=self.device)
             dist = self.transition(previous[batch], states[batch])
             stats = transition_loss(dist, labels[batch], r, self.beta, self.kl_limit)
             self.transition.optimizer.zero_grad()

@@ -71,17 +71,33 @@ class TaskTransitionModel(GaussianHead):
         self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
     ) -> np.ndarray:
         """Draw c_t ~ T(. | c_{t-1}, s_t) for a batch (its mean when ``deterministic``); numpy in and out."""
-        x = th.as_tensor(np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32))
-        # Called once per env step: the layers' own forward, without nn.Module's call machinery, is much cheaper.
-        with th.inference_mode():
-            for layer in self.net:
-                x = layer.forward(x.to(layer.weight.device) if isinstance(layer, nn.Linear) else x)
-            mean, log_std = x.chunk(2, dim=-1)
-            std = log_std.clamp(LOG_STD_MIN, LOG_STD_MAX).exp()
-        mean, std = mean.cpu().numpy(), std.cpu().numpy()
+        # Called once per env step on a handful of rows, where torch's per-call overhead is most of the cost:
+        # the same layers in numpy, on a copy of the weights taken whenever they have changed.
+        x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
+        for layer in self._numpy_layers():
+            x = layer(x)
+        mean, log_std = x[:, : self.latent_dim], x[:, self.latent_dim :]
         if deterministic:
             return mean
+        std = np.exp(np.minimum(np.maximum(log_std, LOG_STD_MIN), LOG_STD_MAX))
         return mean + std * rng.standard_normal(mean.shape).astype(np.float32)
+
+    def _numpy_layers(self) -> list:
+        # Every in-place update (optimiser step, load_state_dict) bumps a tensor's version; new storage moves its pointer.
+        linears = [layer for layer in self.net if isinstance(layer, nn.Linear)]
+        key = [(t.data_ptr(), t._version) for layer in linears for t in (layer.weight, layer.bias)]
+        if getattr(self, "_numpy_cache", (None,))[0] != key:
+            self._numpy_cache = (key, [_numpy_layer(layer) for layer in self.net])
+        return self._numpy_cache[1]
+
+
+def _numpy_layer(layer: nn.Module):
+    if isinstance(layer, nn.Linear):
+        weight, bias = layer.weight.detach().cpu().numpy().T.copy(), layer.bias.detach().cpu().numpy().copy()
+        return lambda x: x @ weight + bias
+    if isinstance(layer, nn.Tanh):
+        return np.tanh
+    raise TypeError(f"no numpy version of {type(layer).__name__}")
 
 
 class Posterior(GaussianHead):
