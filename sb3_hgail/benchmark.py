@@ -101,13 +101,16 @@ def run(
     from sb3_hgail.baselines import train_method
 
     th.set_num_threads(1)
-    monitor_dir = tempfile.mkdtemp(prefix=f"{method}-{seed}-")
-    env, hyperparameters = make_task(task, seed, overrides, monitor_dir)
-    start = time.perf_counter()
-    model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
-    train_seconds = time.perf_counter() - start
-    if method == "hgail" and model_path is not None:
-        model.save(model_path)
+    with tempfile.TemporaryDirectory(prefix=f"{method}-{seed}-") as monitor_dir:
+        env, hyperparameters = make_task(task, seed, overrides, monitor_dir)
+        start = time.perf_counter()
+        model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
+        train_seconds = time.perf_counter() - start
+        saved = method == "hgail" and model_path is not None
+        if saved:
+            model.save(model_path)
+        peak_memory_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # before reading the curve
+        curve = None if method in OFFLINE_METHODS else learning_curve(monitor_dir, timesteps)
     return {
         "method": method,
         "task": task,
@@ -119,10 +122,11 @@ def run(
         },
         "train_seconds": train_seconds,
         "steps_per_second": timesteps / train_seconds,
-        "peak_memory_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "peak_memory_mb": peak_memory_mb,
         **evaluate(model, task, n_eval, seed=10_000 + seed),
         **(subtasks(model, task, n_eval, seed=20_000 + seed) if hasattr(model, "transition") else {}),
-        **({} if method in OFFLINE_METHODS else {"curve": learning_curve(monitor_dir, timesteps)}),
+        **({} if curve is None else {"curve": curve}),
+        **({"model": str(model_path)} if saved else {}),
     }
 
 
@@ -213,8 +217,6 @@ def main(argv: list[str] | None = None) -> None:
         ]
         for future in as_completed(futures):
             result = future.result()
-            if result["method"] == "hgail":
-                result["model"] = str(model_path("hgail", result["seed"]))
             runs.append(result)
             print(
                 f"[{len(runs)}/{len(jobs)}] {result['method']} seed {result['seed']}: success {result['success_rate']:.2f}, "
