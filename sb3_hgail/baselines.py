@@ -37,6 +37,8 @@ def train_method(method: str, task: str, env: VecEnv, seed: int, timesteps: int,
     """Train ``method`` on ``env`` for ``timesteps`` env steps; returns an object with SB3's ``predict``."""
     policy = hyperparameters.pop("policy", "MlpPolicy")
     bc_epochs = hyperparameters.pop("bc_epochs", 50)
+    # GAIL starts from a BC policy with this many epochs (the paper's Fetch set-up); 0 starts it from scratch.
+    gail_bc_epochs = hyperparameters.pop("gail_bc_epochs", 0)
     if method == "hgail":
         return HierGAIL(policy, env, seed=seed, **hyperparameters).learn(timesteps)
     if method in ("cvae", "cvae_t2m"):
@@ -48,7 +50,8 @@ def train_method(method: str, task: str, env: VecEnv, seed: int, timesteps: int,
     if method == "ppo":
         return PPO(policy, env, seed=seed, **_ppo_arguments(hyperparameters)).learn(timesteps)
     if method in ("bc", "gail"):
-        return _train_imitation(method, task, env, seed, timesteps, bc_epochs, hyperparameters)
+        epochs = bc_epochs if method == "bc" else gail_bc_epochs
+        return _train_imitation(method, task, env, seed, timesteps, epochs, hyperparameters)
     raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
 
 
@@ -66,16 +69,18 @@ def _train_imitation(
 
     rng = np.random.default_rng(seed)
     demonstrations = load(hyperparameters.get("demonstrations"), task)
-    if method == "bc":
+    learner = None if method == "bc" else PPO("MlpPolicy", env, seed=seed, **_ppo_arguments(hyperparameters))
+    if bc_epochs > 0:
         trainer = bc.BC(
             observation_space=env.observation_space,
             action_space=env.action_space,
             demonstrations=rollout.flatten_trajectories(demonstrations),
             rng=rng,
+            **({} if learner is None else {"policy": learner.policy}),  # GAIL's learner, initialised by BC
         )
         trainer.train(n_epochs=bc_epochs, progress_bar=False)
-        return trainer.policy
-    learner = PPO("MlpPolicy", env, seed=seed, **_ppo_arguments(hyperparameters))
+        if learner is None:
+            return trainer.policy
     reward_net = BasicRewardNet(env.observation_space, env.action_space, normalize_input_layer=RunningNorm)
     trainer = GAIL(
         demonstrations=demonstrations,

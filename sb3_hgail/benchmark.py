@@ -1,7 +1,9 @@
 """
 Train, evaluate over 100 episodes as the paper does, and write the results with their provenance.
 
-    python -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3
+    python -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3            # the grid, two runs at a time
+    python -m sb3_hgail.benchmark run --task T --method hgail --seed 0       # one run, its own results file
+    python -m sb3_hgail.benchmark merge --task T                             # the runs of T into one results file
 
 Each run is a separate process, so its wall-clock time and peak memory are its own. With ``--ppo``,
 plain SB3 PPO is trained beside it on the same env, settings and budget, and the cost ratio is reported.
@@ -47,16 +49,19 @@ def make_task(
 
 
 def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any]:
-    """Average return +- std and success rate over ``n_episodes`` deterministic episodes."""
+    """Return +- std and success rate (Fetch's at both thresholds) over ``n_episodes`` deterministic episodes."""
     import gymnasium as gym
     from stable_baselines3.common.evaluation import evaluate_policy
     from stable_baselines3.common.monitor import Monitor
 
     successes: list[bool] = []
+    standard: list[bool] = []  # Fetch's success at the standard threshold, beside the paper's
 
     def record_success(local: dict[str, Any], _: dict[str, Any]) -> None:
         if local["done"]:
             successes.append(bool(local["info"].get("is_success", False)))
+            if "is_success_standard" in local["info"]:
+                standard.append(bool(local["info"]["is_success_standard"]))
 
     env = Monitor(gym.make(task))
     env.reset(seed=seed)
@@ -69,6 +74,7 @@ def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any
         "return_std": float(np.std(returns)),
         "length_mean": float(np.mean(lengths)),
         "success_rate": float(np.mean(successes)),
+        **({"success_rate_standard": float(np.mean(standard))} if standard else {}),
     }
 
 
@@ -131,14 +137,17 @@ def run(
 
 
 def subtasks(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any]:
-    """Sub-task discovery scores of a latent model over ``n_episodes`` deterministic episodes (toy cars only)."""
-    from sb3_hgail.common.subtasks import subtask_scores
+    """Sub-task discovery scores of a latent model over ``n_episodes`` deterministic episodes (toy cars and Fetch)."""
+    from sb3_hgail.common.subtasks import phase_scores, subtask_scores
+    from sb3_hgail.envs.fetch import PHASES
     from sb3_hgail.plot_latent import latent_episode
 
     episodes = [latent_episode(model, task, seed + i) for i in range(n_episodes)]
-    if "pushing_right" not in episodes[0] or np.isnan(episodes[0]["pushing_right"]).all():
-        return {}
-    return {"subtasks": subtask_scores(episodes)}
+    if not np.isnan(episodes[0]["pushing_right"]).all():
+        return {"subtasks": subtask_scores(episodes)}
+    if not np.isnan(episodes[0]["phase"]).all():
+        return {"subtasks": phase_scores(episodes, len(PHASES))}
+    return {}
 
 
 def summarize(runs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -150,19 +159,30 @@ def summarize(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "success_rate_per_seed": [r["success_rate"] for r in mine],
             "return_mean_per_seed": [r["return_mean"] for r in mine],
             "success_rate_mean": float(np.mean([r["success_rate"] for r in mine])),
+            **_standard_success(mine),
             "return_mean": float(np.mean([r["return_mean"] for r in mine])),
             "return_std_across_seeds": float(np.std([r["return_mean"] for r in mine])),
             "train_seconds_mean": float(np.mean([r["train_seconds"] for r in mine])),
             "peak_memory_mb_max": float(np.max([r["peak_memory_mb"] for r in mine])),
         }
         if all("subtasks" in r for r in mine):
-            for key in ("threshold_accuracy", "nmi", "switches_per_episode"):
-                summary[method][f"subtask_{key}_mean"] = float(np.mean([r["subtasks"][key] for r in mine]))
+            for key in ("threshold_accuracy", "cluster_accuracy", "nmi", "switches_per_episode"):
+                if key in mine[0]["subtasks"]:
+                    summary[method][f"subtask_{key}_mean"] = float(np.mean([r["subtasks"][key] for r in mine]))
     for method in ("hgail", "gail"):
         if method in summary and "ppo" in summary:
             ratio = summary[method]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
             summary[f"{method}_over_ppo_time_ratio"] = ratio
     return summary
+
+
+def _standard_success(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    if not all("success_rate_standard" in r for r in runs):
+        return {}
+    return {
+        "success_rate_standard_per_seed": [r["success_rate_standard"] for r in runs],
+        "success_rate_standard_mean": float(np.mean([r["success_rate_standard"] for r in runs])),
+    }
 
 
 def best_and_median(runs: list[dict[str, Any]], method: str = "hgail") -> dict[str, dict[str, Any]]:
@@ -185,58 +205,152 @@ def write_figures(report: dict[str, Any], stem: Path) -> list[Path]:
     return paths
 
 
-def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m sb3_hgail.benchmark", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--task", required=True, help="env id with an entry in zoo_configs/hgail.yml")
-    parser.add_argument("--seeds", type=int, default=3, help="number of seeds (0, 1, ...)")
-    parser.add_argument("--first-seed", type=int, default=0)
-    parser.add_argument("--timesteps", type=float, default=None, help="budget per run (default: the config's n_timesteps)")
-    parser.add_argument("--method", nargs="+", default=["hgail"], choices=METHODS, help="methods to train and evaluate")
-    parser.add_argument("--ppo", action="store_true", help="also train plain PPO on the same settings, for the cost ratio")
-    parser.add_argument(
-        "--hyperparams", type=json.loads, default={}, help="JSON overrides of the config, e.g. '{\"mi_coef\": 0.5}'"
-    )
-    parser.add_argument("--eval-episodes", type=int, default=100)
-    parser.add_argument("--workers", type=int, default=2, help="runs in parallel (one core each)")
-    parser.add_argument("--tag", default="", help="suffix of the results file name, written --tag=-name")
-    parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the results file")
-    args = parser.parse_args(argv)
-    timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
-    (args.out / "models").mkdir(parents=True, exist_ok=True)
-    methods = list(dict.fromkeys([*args.method, *(["ppo"] if args.ppo else [])]))
-    # Seed-major order, so that HierGAIL and PPO of a seed run side by side under the same load.
-    jobs = [(m, s) for s in range(args.first_seed, args.first_seed + args.seeds) for m in methods]
-    runs: list[dict[str, Any]] = []
-    stem = args.out / f"{args.task}{args.tag}"
-    model_path = lambda m, s: args.out / "models" / f"{stem.name}-{m}-seed{s}.zip" if m == "hgail" else None  # noqa: E731
-    # A fresh process per run, so that each run's time and peak memory are its own.
-    with ProcessPoolExecutor(args.workers, mp_context=mp.get_context("spawn"), max_tasks_per_child=1) as pool:
-        futures = [
-            pool.submit(run, m, args.task, s, timesteps, args.hyperparams, args.eval_episodes, model_path(m, s))
-            for m, s in jobs
-        ]
-        for future in as_completed(futures):
-            result = future.result()
-            runs.append(result)
-            print(
-                f"[{len(runs)}/{len(jobs)}] {result['method']} seed {result['seed']}: success {result['success_rate']:.2f}, "
-                f"return {result['return_mean']:.2f} +- {result['return_std']:.2f}, {result['train_seconds']:.0f} s",
-                flush=True,
+def unit_path(out: Path, task: str, tag: str, method: str, seed: int) -> Path:
+    """Where the results file of one (task, method, seed) run goes: ``<out>/runs/<task><tag>-<method>-seed<seed>.json``."""
+    return out / "runs" / f"{task}{tag}-{method}-seed{seed}.json"
+
+
+def run_unit(
+    method: str,
+    task: str,
+    seed: int,
+    timesteps: int,
+    overrides: dict[str, Any],
+    n_eval: int,
+    out: Path,
+    tag: str,
+    command: str,
+) -> dict[str, Any]:
+    """One run as a unit: trains, evaluates and writes its own self-contained results file (``unit_path``)."""
+    model_path = out / "models" / f"{task}{tag}-{method}-seed{seed}.zip" if method == "hgail" else None
+    if model_path is not None:
+        model_path.parent.mkdir(parents=True, exist_ok=True)
+    unit = {"command": command, "versions": package_versions(), "tag": tag, "overrides": overrides}
+    unit |= run(method, task, seed, timesteps, overrides, n_eval, model_path)
+    path = unit_path(out, task, tag, method, seed)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(unit, indent=2))
+    return unit
+
+
+def merge(task: str, tag: str, out: Path, unit_files: list[Path], command: str) -> Path:
+    """Merge the results files of single runs into ``<out>/<task><tag>.json``, with its curves and latent plots."""
+    runs = [json.loads(Path(f).read_text()) for f in unit_files]
+    if not runs:
+        raise ValueError(f"no results files of single runs to merge for {task}{tag} (looked in {out / 'runs'})")
+    for r in runs:
+        if r["task"] != task or r["timesteps"] != runs[0]["timesteps"] or r["eval_episodes"] != runs[0]["eval_episodes"]:
+            raise ValueError(
+                f"{r['task']} {r['method']} seed {r['seed']} was not run with the same task, budget and evaluation"
             )
     runs.sort(key=lambda r: (r["method"], r["seed"]))
     report = {
-        "command": "python -m sb3_hgail.benchmark " + shlex.join(sys.argv[1:] if argv is None else argv),
-        "task": args.task,
-        "timesteps": timesteps,
-        "eval_episodes": args.eval_episodes,
-        "versions": package_versions(),
+        "command": command,
+        "run_commands": sorted({r.pop("command") for r in runs}),
+        "task": task,
+        "timesteps": runs[0]["timesteps"],
+        "eval_episodes": first["episodes"],
+        "versions": runs[0]["versions"],
         "summary": summarize(runs),
         "runs": runs,
     }
+    stem = out / f"{task}{tag}"
     path = stem.with_name(stem.name + ".json")
     path.write_text(json.dumps(report, indent=2))
     print(json.dumps(report["summary"], indent=2))
     print(f"wrote {path}", *write_figures(report, stem), sep="\n")
+    return path
+
+
+def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--task", required=True, help="env id with an entry in zoo_configs/hgail.yml")
+    parser.add_argument("--timesteps", type=float, default=None, help="budget per run (default: the config's n_timesteps)")
+    parser.add_argument(
+        "--hyperparams", type=json.loads, default={}, help="JSON overrides of the config, e.g. '{\"mi_coef\": 0.5}'"
+    )
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--tag", default="", help="suffix of the results file name, written --tag=-name")
+    parser.add_argument("--out", type=Path, default=Path("results"), help="folder for the results files")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m sb3_hgail.benchmark",
+        description=__doc__.split("\n\n")[0],
+        epilog="Commands: `run` trains one (task, method, seed) and writes its own results file; `merge` turns such "
+        "files into the results file, curves and latent plots. Without a command, runs the grid below locally "
+        "(--workers at a time) and merges it.",
+    )
+    _add_run_arguments(parser)
+    parser.add_argument("--seeds", type=int, default=3, help="number of seeds (0, 1, ...)")
+    parser.add_argument("--first-seed", type=int, default=0)
+    parser.add_argument("--method", nargs="+", default=["hgail"], choices=METHODS, help="methods to train and evaluate")
+    parser.add_argument("--ppo", action="store_true", help="also train plain PPO on the same settings, for the cost ratio")
+    parser.add_argument("--workers", type=int, default=2, help="runs in parallel (one core each)")
+    return parser
+
+
+def build_unit_parsers() -> tuple[argparse.ArgumentParser, argparse.ArgumentParser]:
+    run_parser = argparse.ArgumentParser(prog="python -m sb3_hgail.benchmark run", description=run_unit.__doc__)
+    _add_run_arguments(run_parser)
+    run_parser.add_argument("--method", required=True, choices=METHODS)
+    run_parser.add_argument("--seed", type=int, required=True)
+    merge_parser = argparse.ArgumentParser(prog="python -m sb3_hgail.benchmark merge", description=merge.__doc__)
+    merge_parser.add_argument("--task", required=True)
+    merge_parser.add_argument("--tag", default="")
+    merge_parser.add_argument("--out", type=Path, default=Path("results"))
+    merge_parser.add_argument("files", nargs="*", type=Path, help="results files of single runs (default: all of task+tag)")
+    return run_parser, merge_parser
+
+
+def unit_files(out: Path, task: str, tag: str) -> list[Path]:
+    """Every results file of a single run of ``task`` with ``tag`` under ``out/runs``."""
+    return sorted(f for m in METHODS for f in (out / "runs").glob(f"{task}{tag}-{m}-seed*.json"))
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    command = "python -m sb3_hgail.benchmark " + shlex.join(argv)
+    run_parser, merge_parser = build_unit_parsers()
+    if argv[:1] == ["run"]:
+        args = run_parser.parse_args(argv[1:])
+        timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
+        r = run_unit(
+            args.method, args.task, args.seed, timesteps, args.hyperparams, args.eval_episodes, args.out, args.tag, command
+        )
+        print(f"{r['method']} seed {r['seed']}: {_outcome(r)}; wrote the results file of the run")
+        return
+    if argv[:1] == ["merge"]:
+        args = merge_parser.parse_args(argv[1:])
+        merge(args.task, args.tag, args.out, args.files or unit_files(args.out, args.task, args.tag), command)
+        return
+    args = build_parser().parse_args(argv)
+    timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
+    methods = list(dict.fromkeys([*args.method, *(["ppo"] if args.ppo else [])]))
+    # Seed-major order, so that HierGAIL and PPO of a seed run side by side under the same load.
+    jobs = [(m, s) for s in range(args.first_seed, args.first_seed + args.seeds) for m in methods]
+    files = []
+    # A fresh process per run, so that each run's time and peak memory are its own.
+    with ProcessPoolExecutor(args.workers, mp_context=mp.get_context("spawn"), max_tasks_per_child=1) as pool:
+        futures = [
+            pool.submit(
+                run_unit, m, args.task, s, timesteps, args.hyperparams, args.eval_episodes, args.out, args.tag, command
+            )
+            for m, s in jobs
+        ]
+        for future in as_completed(futures):
+            r = future.result()
+            files.append(unit_path(args.out, args.task, args.tag, r["method"], r["seed"]))
+            print(f"[{len(files)}/{len(jobs)}] {r['method']} seed {r['seed']}: {_outcome(r)}", flush=True)
+    merge(args.task, args.tag, args.out, files, command)
+
+
+def _outcome(r: dict[str, Any]) -> str:
+    standard = f" (standard {r['success_rate_standard']:.2f})" if "success_rate_standard" in r else ""
+    return (
+        f"success {r['success_rate']:.2f}{standard}, return {r['return_mean']:.2f} +- {r['return_std']:.2f}, "
+        f"{r['train_seconds']:.0f} s"
+    )
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ def latent_episode(model: Any, env_id: str, seed: int = 0, deterministic: bool =
     """Run one episode with ``model.predict`` and record states, latents, actions and the env's info."""
     env = gym.make(env_id)
     obs, info = env.reset(seed=seed)
-    record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": []}
+    record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": [], "phase": []}
     state, start, done = None, np.ones(1, dtype=bool), False
     while not done:
         action, state = model.predict(obs, state=state, episode_start=start, deterministic=deterministic)
@@ -28,10 +28,26 @@ def latent_episode(model: Any, env_id: str, seed: int = 0, deterministic: bool =
         record["action"].append(np.asarray(action).ravel())
         obs, _, terminated, truncated, info = env.step(action)
         record["pushing_right"].append(info.get("pushing_right", np.nan))
+        record["phase"].append(info.get("phase", np.nan))
         done = terminated or truncated
     episode = {key: np.array(value, dtype=float) for key, value in record.items()}
     episode["success"] = np.array(bool(info.get("is_success", False)))
     return episode
+
+
+MAX_STATE_LINES = 6
+
+
+def shade_phases(ax: Any, steps: np.ndarray, phases: np.ndarray) -> None:
+    """Shade each true phase (Fetch's ``info["phase"]``) in its own colour behind a plot."""
+    from sb3_hgail.envs.fetch import PHASES
+
+    for index, name in enumerate(PHASES):
+        ax.fill_between(
+            steps, 0, 1, where=phases == index, transform=ax.get_xaxis_transform(), alpha=0.15, color=f"C{index}",
+            label=name, step="mid",
+        )  # fmt: skip
+    ax.legend(loc="upper right", fontsize="small", ncol=len(PHASES))
 
 
 def plot_latent(model: Any, env_id: str, path: str | Path, seed: int = 0, deterministic: bool = True) -> dict[str, np.ndarray]:
@@ -44,10 +60,13 @@ def plot_latent(model: Any, env_id: str, path: str | Path, seed: int = 0, determ
     episode = latent_episode(model, env_id, seed, deterministic)
     steps = np.arange(len(episode["latent"]))
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
-    axes[0].plot(steps, episode["observation"])
-    axes[0].set_ylabel("state")
+    # Fetch's 28 dimensions would hide each other: its gripper and object positions say what happens.
+    axes[0].plot(steps, episode["observation"][:, :MAX_STATE_LINES])
+    axes[0].set_ylabel("state" if episode["observation"].shape[1] <= MAX_STATE_LINES else "gripper, object xyz")
     axes[1].plot(steps, episode["latent"])
     axes[1].set_ylabel("sub-task latent c_t")
+    if not np.isnan(episode["phase"]).all():
+        shade_phases(axes[1], steps, episode["phase"])
     if not np.isnan(episode["pushing_right"]).all():
         # Shade the steps where the hidden velocity is positive: the true "push right" sub-task.
         axes[1].fill_between(

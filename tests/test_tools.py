@@ -128,3 +128,35 @@ def test_subtask_scores_on_known_latents():
     scores = subtask_scores([perfect, perfect])
     assert scores["threshold_accuracy"] == 1.0 and scores["nmi"] == pytest.approx(1.0)
     assert scores["switches_per_episode"] == 2.0 and scores["latent_high_means_right"]
+
+
+def test_single_runs_write_their_own_files_and_merge_into_the_grid_results(tmp_path):
+    overrides = json.dumps({**TINY, "n_envs": 1})
+    common = ["--task", "MountainToyCar-v1", "--timesteps", "64", "--eval-episodes", "2", "--out", str(tmp_path)]
+    for method in ("hgail", "ppo"):
+        benchmark_main(["run", *common, "--method", method, "--seed", "0", "--hyperparams", overrides])
+    unit = json.loads((tmp_path / "runs" / "MountainToyCar-v1-hgail-seed0.json").read_text())
+    assert unit["command"].startswith("python -m sb3_hgail.benchmark run --task MountainToyCar-v1")
+    assert unit["method"] == "hgail" and unit["timesteps"] == 64 and "sb3-hgail" in unit["versions"]
+    benchmark_main(["merge", "--task", "MountainToyCar-v1", "--out", str(tmp_path)])
+    report = json.loads((tmp_path / "MountainToyCar-v1.json").read_text())
+    assert {r["method"] for r in report["runs"]} == {"hgail", "ppo"} and "hgail_over_ppo_time_ratio" in report["summary"]
+    assert len(report["run_commands"]) == 2 and report["summary"]["hgail"]["seeds"] == [0]
+    # A run of another budget is refused, not averaged in.
+    other = {**unit, "timesteps": 128, "seed": 1}
+    (tmp_path / "runs" / "MountainToyCar-v1-hgail-seed1.json").write_text(json.dumps(other))
+    with pytest.raises(ValueError, match="not the task, budget or evaluation"):
+        benchmark_main(["merge", "--task", "MountainToyCar-v1", "--out", str(tmp_path)])
+
+
+def test_phase_scores_match_clusters_to_phases():
+    from sb3_hgail.common.subtasks import phase_scores
+
+    phases = np.array([0, 0, 1, 1, 2, 2, 3, 3, 3], dtype=float)
+    codes = np.array([[0, 0], [5, 5], [-5, 5], [5, -5]], dtype=float)
+    perfect = {"latent": codes[phases.astype(int)], "phase": phases}
+    scores = phase_scores([perfect, perfect], 4)
+    assert scores["cluster_accuracy"] == 1.0 and scores["nmi"] == pytest.approx(1.0)
+    assert scores["switches_per_episode"] == scores["true_switches_per_episode"] == 3.0
+    constant = {"latent": np.zeros((9, 2)) + np.arange(9)[:, None] * 1e-3, "phase": phases}
+    assert phase_scores([constant], 4)["cluster_accuracy"] < 1.0

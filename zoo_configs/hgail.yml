@@ -59,8 +59,9 @@ MountainToyCarContinuous-v1:
         every_n_rollouts: 10
     - sb3_hgail.callbacks.HParamCallback
 
-# The paper's set-up for Fetch: a four-dimensional latent, CVAE pre-training, 1.2M steps. Observations stay
-# unnormalised: pre-training runs before the first rollout, when VecNormalize has no statistics yet.
+# The paper's set-up for Fetch: a four-dimensional latent, CVAE pre-training, 1.2M steps. States are standardised
+# with the demonstrations' statistics (normalize_states), fixed for the run, rather than by VecNormalize, whose
+# statistics drift away from those the pre-trained policy was fitted on.
 FetchPickAndPlaceFlat-v1:
   n_timesteps: !!float 1.2e6
   policy: 'MlpPolicy'
@@ -69,17 +70,23 @@ FetchPickAndPlaceFlat-v1:
   env_wrapper: null
   n_steps: 256
   batch_size: 256
-  n_epochs: 10
+  n_epochs: 5
   gamma: 0.98
   gae_lambda: 0.95
   ent_coef: 0.0
-  demonstrations: demos/FetchPickAndPlaceFlat-v1
+  demonstrations: null
+  normalize_states: true
   latent_dim: 4
   mi_coef: 0.1
-  kl_limit: 2.0
+  # KL(T || r) sums over the 4 dimensions: 8 nats is the toy cars' 2 per dimension.
+  kl_limit: 8.0
   transition_steps: 5
   pretrain_epochs: 50
   pretrain_kl_coef: 0.1
+  # Gentler PPO steps than the toy cars': they fine-tune a pre-trained policy that already succeeds (0.92 before the
+  # first rollout). Exploratory runs (kl_limit 2): after 61k steps, 0.82 with these, 0.63 with learning_rate 3e-5.
+  learning_rate: !!float 1e-4
+  clip_range: 0.1
   policy_kwargs: "dict(net_arch=[256, 256])"
   callback:
     - sb3_hgail.callbacks.LatentImageCallback:

@@ -7,6 +7,7 @@ With no arguments it regenerates every bundled file from scratch (experts includ
 from __future__ import annotations
 
 import argparse
+import json
 import logging
 import shlex
 import sys
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import torch
 
-from sb3_hgail.demos.experts import ALGOS
+from sb3_hgail.demos.experts import ALGOS, SCRIPTED
 from sb3_hgail.demos.load import BUNDLED_ENV_IDS, bundled_demos_root, load
 from sb3_hgail.demos.pipeline import make_demonstrations
 from sb3_hgail.demos.summary import plot_demonstrations, summarize
@@ -42,11 +43,23 @@ def build_parser() -> argparse.ArgumentParser:
     )
     make.add_argument(
         "--algo",
-        choices=sorted(ALGOS),
-        help="expert algorithm (default: dqn for the discrete car, sac for the continuous one)",
+        choices=[*sorted(ALGOS), SCRIPTED],
+        help="expert algorithm (default: dqn for the discrete car, sac for the continuous one, "
+        "the scripted controller for Fetch)",
     )
     make.add_argument("--expert", metavar="ZIP", help="use this SB3 model zip instead of training an expert")
     make.add_argument("--timesteps", type=int, help="the expert's training budget (default: rl-zoo's)")
+    make.add_argument(
+        "--hyperparams",
+        type=json.loads,
+        help="JSON constructor arguments that replace the zoo's, e.g. '{\"batch_size\": 256}' (policy_kwargs as rl-zoo "
+        "writes them, a string)",
+    )
+    make.add_argument(
+        "--checkpoint-dir",
+        type=Path,
+        help="checkpoint the expert's training (model and replay buffer) there, and resume from it when run again",
+    )
     make.add_argument("--episodes", type=int, default=60, help="successful episodes to keep (default: 60)")
     make.add_argument("--max-attempts", type=int, help="most episodes to record (default: 3 x --episodes)")
     make.add_argument("--seed", type=int, default=0, help="training seed; episode i is reset with seed + i (default: 0)")
@@ -78,10 +91,18 @@ def run_make(args: argparse.Namespace, command: str) -> None:
             seed=args.seed,
             eval_episodes=args.eval_episodes,
             max_attempts=args.max_attempts,
+            overrides=_overrides(args.hyperparams),
+            checkpoint_dir=args.checkpoint_dir,
             command=command,
             progress_bar=not args.no_progress,
         )
         print(summarize(load(folder, env_id), name=str(folder)))
+
+
+def _overrides(hyperparams: dict | None) -> dict | None:
+    if hyperparams and isinstance(hyperparams.get("policy_kwargs"), str):
+        hyperparams = {**hyperparams, "policy_kwargs": eval(hyperparams["policy_kwargs"], {"dict": dict, "nn": torch.nn})}
+    return hyperparams
 
 
 def run_inspect(args: argparse.Namespace) -> None:

@@ -20,7 +20,9 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
 import sb3_hgail  # noqa: F401  (registers the toy cars with gymnasium)
+from sb3_hgail.demos.scripted import GAIN, HOVER, PickAndPlaceController
 from sb3_hgail.envs import FULL_STATE_TWINS
+from sb3_hgail.envs.fetch import PHASES, goal_observation
 
 ALGOS: dict[str, type[BaseAlgorithm]] = {
     "a2c": A2C,
@@ -32,17 +34,25 @@ ALGOS: dict[str, type[BaseAlgorithm]] = {
     "tqc": TQC,
 }
 
-# The rl-zoo entry whose tuned hyperparameters fit each expert env: the twins have gymnasium's dynamics.
+# The rl-zoo entry whose tuned hyperparameters fit each expert env: the twins have gymnasium's dynamics, and the zoo
+# keys its TQC+HER Fetch entry by the old env version.
 ZOO_ENV_IDS = {
     "MountainToyCarFullState-v1": "MountainCar-v0",
     "MountainToyCarContinuousFullState-v1": "MountainCarContinuous-v0",
+    "FetchPickAndPlace-v4": "FetchPickAndPlace-v1",
 }
+# Where an SB3 expert trains when that is not where it acts: rl-zoo trains Fetch with HER on the goal env (sparse
+# reward, Dict observations); the expert then acts on the flat task through ``FlatGoalExpert``.
+TRAINING_ENV_IDS = {"FetchPickAndPlaceFlat-v1": "FetchPickAndPlace-v4"}
 
 # The expert trained for each task by default: the zoo algorithm whose tuned budget solves its twin.
 DEFAULT_EXPERT_ALGOS = {
     "MountainToyCar-v1": "dqn",
     "MountainToyCarContinuous-v1": "sac",
+    # An SB3 expert for Fetch takes 10 to 35 hours on a 2-core CPU (docs/demos.md); the scripted controller none.
+    "FetchPickAndPlaceFlat-v1": "scripted",
 }
+SCRIPTED = "scripted"
 
 # Zoo keys that configure the experiment rather than the algorithm; each is handled or refused below.
 _ZOO_ONLY_KEYS = ("n_timesteps", "policy", "n_envs", "normalize")
@@ -107,9 +117,16 @@ def zoo_hyperparams(algo: str, zoo_env_id: str) -> ZooHyperparams:
     for key in _UNSUPPORTED_ZOO_KEYS:
         if key in kwargs:
             raise ValueError(f"rl-zoo's {algo} entry for {zoo_env_id} uses {key!r}, which expert training does not support")
-    if isinstance(kwargs.get("policy_kwargs"), str):
-        # rl-zoo writes policy_kwargs as Python source and evaluates it the same way.
-        kwargs["policy_kwargs"] = eval(kwargs["policy_kwargs"], {"dict": dict, "nn": torch.nn, "th": torch})
+    for key in ("policy_kwargs", "replay_buffer_kwargs"):
+        if isinstance(kwargs.get(key), str):
+            # rl-zoo writes these as Python source and evaluates them the same way.
+            kwargs[key] = eval(kwargs[key], {"dict": dict, "nn": torch.nn, "th": torch})
+    if isinstance(kwargs.get("replay_buffer_class"), str):
+        from stable_baselines3 import HerReplayBuffer
+
+        if kwargs["replay_buffer_class"] != "HerReplayBuffer":
+            raise ValueError(f"rl-zoo's {algo} entry for {zoo_env_id} uses {kwargs['replay_buffer_class']}, not supported")
+        kwargs["replay_buffer_class"] = HerReplayBuffer
     for key in ("learning_rate", "clip_range", "clip_range_vf"):
         if isinstance(kwargs.get(key), str) and kwargs[key].startswith("lin_"):
             kwargs[key] = linear_schedule(float(kwargs[key][len("lin_") :]))
@@ -153,6 +170,44 @@ class ExpertEvaluation:
     success_rate: float
 
 
+def training_env_id(env_id: str) -> str:
+    """The env on which an SB3 expert of ``env_id`` trains (``TRAINING_ENV_IDS``, else where it acts)."""
+    return TRAINING_ENV_IDS.get(env_id, expert_env_id(env_id))
+
+
+def _register(env_id: str) -> None:
+    if env_id not in gym.registry:
+        import gymnasium_robotics
+
+        gym.register_envs(gymnasium_robotics)
+
+
+class FlatGoalExpert:
+    """
+    An SB3 expert trained on the goal env, acting on the flat task: each flat observation is turned back into the
+    ``Dict`` one (:func:`sb3_hgail.envs.fetch.goal_observation`). Deterministic; usable by ``evaluate_policy``
+    (``predict``) and by imitation's rollout (called as ``(obs, state, episode_start) -> (actions, state)``).
+
+    :param model: an SB3 model with a ``Dict`` observation space (``observation``, ``achieved_goal``, ``desired_goal``)
+    """
+
+    def __init__(self, model: BaseAlgorithm):
+        self.model = model
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        return self.model.predict(goal_observation(observation), state, episode_start, deterministic=True)
+
+    def __call__(self, observation, state, episode_start):
+        return self.predict(observation, state, episode_start)
+
+
+def acting_expert(model: Any, env_id: str) -> Any:
+    """``model`` as it acts on ``env_id``: wrapped in ``FlatGoalExpert`` when it was trained on the goal env."""
+    if isinstance(getattr(model, "observation_space", None), gym.spaces.Dict) and env_id in TRAINING_ENV_IDS:
+        return FlatGoalExpert(model)
+    return model
+
+
 def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, seed: int = 0) -> ExpertEvaluation:
     """
     Evaluate ``expert`` deterministically on ``env_id`` (use the expert env, e.g. the full-state twin).
@@ -162,6 +217,7 @@ def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, s
     :param n_episodes: the number of evaluation episodes
     :param seed: the seed of the evaluation env (episodes continue its random stream)
     """
+    _register(env_id)
     env = make_vec_env(env_id, n_envs=1, seed=seed)
     successes: list[bool] = []
 
@@ -214,17 +270,27 @@ def train_expert(
     *,
     n_timesteps: int | None = None,
     seed: int = 0,
+    overrides: dict[str, Any] | None = None,
+    checkpoint_dir: str | os.PathLike | None = None,
+    checkpoint_every: int = 50_000,
     progress_bar: bool = True,
     verbose: int = 0,
 ) -> tuple[BaseAlgorithm, ExpertInfo]:
     """
     Train a stock SB3 / sb3-contrib expert with rl-zoo's tuned hyperparameters for ``env_id``.
 
+    With ``checkpoint_dir``, the model and its replay buffer are saved there every ``checkpoint_every`` steps
+    (SB3's ``CheckpointCallback``), and a later call with the same folder resumes from the newest checkpoint
+    (SB3's ``load`` and ``load_replay_buffer``, ``reset_num_timesteps=False``) up to the same budget.
+
     :param env_id: a compound task (its expert is trained on its full-state twin) or any env id
     :param algo: the algorithm, a key of ``ALGOS`` with an rl-zoo entry for the env; ``None`` takes
         ``DEFAULT_EXPERT_ALGOS[env_id]``
     :param n_timesteps: the training budget; ``None`` takes the zoo's
     :param seed: seeds the algorithm and the training envs
+    :param overrides: constructor arguments that replace the zoo's (say ``{"batch_size": 256}``), noted in the provenance
+    :param checkpoint_dir: a folder to checkpoint to and resume from; ``None`` trains in one go
+    :param checkpoint_every: env steps between checkpoints
     :param progress_bar: show SB3's progress bar while training
     :param verbose: SB3's verbosity
     :return: the trained model and its provenance (not yet evaluated)
@@ -232,12 +298,28 @@ def train_expert(
     algo = algo or default_expert_algo(env_id)
     if algo not in ALGOS:
         raise ValueError(f"unknown expert algorithm {algo!r}; expected one of {sorted(ALGOS)}")
-    train_env_id = expert_env_id(env_id)
+    if algo == SCRIPTED:
+        raise ValueError(
+            "the scripted controller is not trained; use scripted_expert() or make_demonstrations(algo='scripted')"
+        )
+    train_env_id = training_env_id(env_id)
+    _register(train_env_id)
     zoo = zoo_hyperparams(algo, ZOO_ENV_IDS.get(train_env_id, train_env_id))
     budget = zoo.n_timesteps if n_timesteps is None else int(n_timesteps)
     venv = make_vec_env(train_env_id, n_envs=zoo.n_envs, seed=seed)
-    model = ALGOS[algo](zoo.policy, venv, seed=seed, verbose=verbose, **copy.deepcopy(zoo.kwargs))
-    model.learn(budget, progress_bar=progress_bar)
+    kwargs = {**copy.deepcopy(zoo.kwargs), **(overrides or {})}
+    model = _resume(ALGOS[algo], checkpoint_dir, venv) if checkpoint_dir else None
+    if model is None:
+        model = ALGOS[algo](zoo.policy, venv, seed=seed, verbose=verbose, **kwargs)
+    callback = None
+    if checkpoint_dir:
+        from stable_baselines3.common.callbacks import CheckpointCallback
+
+        every = max(1, checkpoint_every // zoo.n_envs)
+        callback = CheckpointCallback(every, str(checkpoint_dir), CHECKPOINT_PREFIX, save_replay_buffer=True)
+    remaining = budget - model.num_timesteps
+    if remaining > 0:
+        model.learn(remaining, callback=callback, reset_num_timesteps=model.num_timesteps == 0, progress_bar=progress_bar)
     hyperparameters = {
         "source": zoo.source,
         "zoo_env_id": zoo.zoo_env_id,
@@ -247,9 +329,42 @@ def train_expert(
         "dropped": zoo.dropped,
         "policy": zoo.policy,
         "n_envs": zoo.n_envs,
-        "algorithm_kwargs": {key: _json_safe(value) for key, value in zoo.kwargs.items()},
+        "overrides": {key: _json_safe(value) for key, value in (overrides or {}).items()},
+        "algorithm_kwargs": {key: _json_safe(value) for key, value in kwargs.items()},
     }
     return model, ExpertInfo(algo, train_env_id, seed, int(model.num_timesteps), hyperparameters)
+
+
+CHECKPOINT_PREFIX = "expert"
+
+
+def _resume(algo_class: type[BaseAlgorithm], checkpoint_dir: str | os.PathLike, venv: Any) -> BaseAlgorithm | None:
+    """The newest checkpoint in ``checkpoint_dir`` with its replay buffer, or None if there is none yet."""
+    folder = Path(checkpoint_dir)
+    steps = sorted(int(p.stem.split("_")[-2]) for p in folder.glob(f"{CHECKPOINT_PREFIX}_*_steps.zip"))
+    if not steps:
+        return None
+    model = algo_class.load(folder / f"{CHECKPOINT_PREFIX}_{steps[-1]}_steps.zip", env=venv, device="cpu")
+    buffer = folder / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps[-1]}_steps.pkl"
+    if buffer.is_file():
+        model.load_replay_buffer(buffer)
+    return model
+
+
+def scripted_expert(env_id: str) -> tuple[PickAndPlaceController, ExpertInfo]:
+    """The scripted pick-and-place controller and its provenance (not yet evaluated)."""
+    if env_id != "FetchPickAndPlaceFlat-v1":
+        raise ValueError(f"the scripted controller acts on FetchPickAndPlaceFlat-v1 only, not {env_id}")
+    env = gym.make(env_id)
+    controller = PickAndPlaceController(env.observation_space, env.action_space)
+    env.close()
+    provenance = {
+        "source": "sb3_hgail.demos.scripted.PickAndPlaceController (no parameters, nothing trained)",
+        "phases": list(PHASES),
+        "gain": GAIN,
+        "hover": HOVER,
+    }
+    return controller, ExpertInfo(SCRIPTED, env_id, None, 0, provenance)
 
 
 def default_expert_algo(env_id: str) -> str:
@@ -257,7 +372,7 @@ def default_expert_algo(env_id: str) -> str:
     for task, algo in DEFAULT_EXPERT_ALGOS.items():
         if env_id in (task, expert_env_id(task)):
             return algo
-    raise ValueError(f"no default expert algorithm for {env_id}; pass one of {sorted(ALGOS)}")
+    raise ValueError(f"no default expert algorithm for {env_id}; pass one of {sorted(ALGOS)} or {SCRIPTED!r}")
 
 
 def continue_training(model: BaseAlgorithm, info: ExpertInfo, n_timesteps: int, progress_bar: bool = True) -> None:

@@ -16,7 +16,7 @@ from imitation.data.types import Trajectory, TrajectoryWithRew
 import sb3_hgail
 
 # The env ids whose demonstrations ship in the repository's demos/ folder.
-BUNDLED_ENV_IDS = ("MountainToyCar-v1", "MountainToyCarContinuous-v1")
+BUNDLED_ENV_IDS = ("MountainToyCar-v1", "MountainToyCarContinuous-v1", "FetchPickAndPlaceFlat-v1")
 DEMOS_ENV_VAR = "SB3_HGAIL_DEMOS"
 
 

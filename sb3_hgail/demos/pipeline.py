@@ -13,16 +13,21 @@ from imitation.data import serialize
 from stable_baselines3.common.base_class import BaseAlgorithm
 
 from sb3_hgail.demos.experts import (
+    SCRIPTED,
     ExpertInfo,
+    acting_expert,
     check_env_matches,
     continue_training,
+    default_expert_algo,
     evaluate_expert,
     expert_env_id,
     expert_file_name,
     load_expert,
     save_expert,
+    scripted_expert,
     sha256_file,
     train_expert,
+    training_env_id,
 )
 from sb3_hgail.demos.load import load
 from sb3_hgail.demos.manifest import package_versions, trajectory_stats, verify_manifest, write_manifest
@@ -47,6 +52,8 @@ def solved_expert(
     eval_episodes: int = 100,
     extra_timesteps: int | None = None,
     max_timesteps: int | None = None,
+    overrides: dict[str, Any] | None = None,
+    checkpoint_dir: str | os.PathLike | None = None,
     progress_bar: bool = True,
 ) -> tuple[BaseAlgorithm, ExpertInfo]:
     """
@@ -60,10 +67,20 @@ def solved_expert(
     :param eval_episodes: the number of deterministic evaluation episodes
     :param extra_timesteps: the steps added each time it is not yet solved; ``None`` is half the first budget
     :param max_timesteps: the most steps in all; ``None`` is four times the first budget
+    :param overrides: constructor arguments that replace the zoo's
+    :param checkpoint_dir: checkpoint the first training there, and resume it from there (see ``train_expert``)
     :param progress_bar: show SB3's progress bar while training
     :return: the expert and its provenance, evaluation included (success rate may stay below 1 at the cap)
     """
-    model, info = train_expert(env_id, algo, n_timesteps=n_timesteps, seed=seed, progress_bar=progress_bar)
+    model, info = train_expert(
+        env_id,
+        algo,
+        n_timesteps=n_timesteps,
+        seed=seed,
+        overrides=overrides,
+        checkpoint_dir=checkpoint_dir,
+        progress_bar=progress_bar,
+    )
     first = info.timesteps
     extra_timesteps = extra_timesteps or max(1, first // 2)
     max_timesteps = max_timesteps or 4 * first
@@ -90,6 +107,8 @@ def make_demonstrations(
     seed: int = 0,
     eval_episodes: int = 100,
     max_attempts: int | None = None,
+    overrides: dict[str, Any] | None = None,
+    checkpoint_dir: str | os.PathLike | None = None,
     command: str = "",
     progress_bar: bool = True,
 ) -> Path:
@@ -102,30 +121,48 @@ def make_demonstrations(
     :param env_id: the task the demonstrations are for
     :param out: the folder to write to
     :param expert_path: an SB3 zip to use instead of training an expert
-    :param algo: the expert's algorithm (to train, or of ``expert_path`` when its name does not tell)
+    :param algo: the expert's algorithm (to train, or of ``expert_path`` when its name does not tell);
+        ``"scripted"`` records the scripted pick-and-place controller (Fetch's default)
     :param n_timesteps: the expert's first training budget; ``None`` takes the zoo's
     :param n_episodes: the number of successful episodes to keep
     :param seed: seeds the expert's training; episode ``i`` is reset with ``seed + i``
     :param eval_episodes: the number of deterministic evaluation episodes of the expert
     :param max_attempts: the most episodes to record; ``None`` is ``3 * n_episodes``
+    :param overrides: constructor arguments of a trained expert that replace the zoo's
+    :param checkpoint_dir: checkpoint a trained expert there and resume it from there
     :param command: the command line that asked for this, written in the manifest
     :param progress_bar: show progress bars while training and recording
     :return: the demonstration folder
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    if expert_path is None:
+    if expert_path is None and (algo or default_expert_algo(env_id)) == SCRIPTED:
+        model, info = scripted_expert(env_id)
+        info.evaluation = evaluate_expert(model, env_id, eval_episodes, seed + EVALUATION_SEED_OFFSET)
+        zip_path = None
+    elif expert_path is None:
         model, info = solved_expert(
-            env_id, algo, n_timesteps=n_timesteps, seed=seed, eval_episodes=eval_episodes, progress_bar=progress_bar
+            env_id,
+            algo,
+            n_timesteps=n_timesteps,
+            seed=seed,
+            eval_episodes=eval_episodes,
+            overrides=overrides,
+            checkpoint_dir=checkpoint_dir,
+            progress_bar=progress_bar,
         )
         zip_path = save_expert(model, info, out / "experts" / expert_file_name(env_id, info.algo))
     else:
         model, info = load_expert(expert_path, algo)
-        check_env_matches(model, expert_env_id(env_id))
-        info.env_id = expert_env_id(env_id) if info.env_id == "unknown" else info.env_id
-        info.evaluation = evaluate_expert(model, expert_env_id(env_id), eval_episodes, seed + EVALUATION_SEED_OFFSET)
+        # A goal-env expert (Dict observations) is checked and evaluated where it was trained.
+        trained_on = training_env_id(env_id) if acting_expert(model, env_id) is not model else expert_env_id(env_id)
+        check_env_matches(model, trained_on)
+        info.env_id = trained_on if info.env_id == "unknown" else info.env_id
+        info.evaluation = evaluate_expert(model, trained_on, eval_episodes, seed + EVALUATION_SEED_OFFSET)
         zip_path = Path(expert_path)
-    recording = record_demonstrations(model, env_id, n_episodes, seed, max_attempts=max_attempts, progress_bar=progress_bar)
+    recording = record_demonstrations(
+        acting_expert(model, env_id), env_id, n_episodes, seed, max_attempts=max_attempts, progress_bar=progress_bar
+    )
     folder = out / env_id.replace("/", "_")
     _clear_demo_folder(folder)
     serialize.save(folder, recording.trajectories)
@@ -139,7 +176,7 @@ def make_demonstrations(
 def _manifest(
     env_id: str,
     info: ExpertInfo,
-    zip_path: Path,
+    zip_path: Path | None,
     trained_here: bool,
     recording: Recording,
     max_attempts: int,
@@ -147,10 +184,20 @@ def _manifest(
     out: Path,
 ) -> dict[str, Any]:
     projection = observation_projection(env_id)
-    try:
-        zip_name = zip_path.resolve().relative_to(out.resolve()).as_posix()
-    except ValueError:
-        zip_name = str(zip_path)
+    if zip_path is None:  # the scripted controller has no weights
+        expert = {**info.to_dict(), "zip": None, "trained_here": False}
+    else:
+        try:
+            zip_name = zip_path.resolve().relative_to(out.resolve()).as_posix()
+        except ValueError:
+            zip_name = str(zip_path)
+        expert = {
+            **info.to_dict(),
+            "zip": zip_name,
+            "zip_sha256": sha256_file(zip_path),
+            "zip_bytes": zip_path.stat().st_size,
+            "trained_here": trained_here,
+        }
     return {
         "env_id": env_id,
         "expert_env_id": recording.expert_env_id,
@@ -160,14 +207,8 @@ def _manifest(
             if projection is not None
             else f"as {env_id} observes"
         ),
-        "infos": "each step's info from the env (is_success, position, velocity, pushing_right); wrapper keys removed",
-        "expert": {
-            **info.to_dict(),
-            "zip": zip_name,
-            "zip_sha256": sha256_file(zip_path),
-            "zip_bytes": zip_path.stat().st_size,
-            "trained_here": trained_here,
-        },
+        "infos": f"each step's info from the env ({', '.join(_info_keys(recording))}); wrapper keys removed",
+        "expert": expert,
         "recording": {
             "tool": "imitation.data.rollout.rollout with RolloutInfoWrapper, deterministic expert, one episode per seed",
             "keep_rule": KEEP_RULE,
@@ -185,6 +226,10 @@ def _manifest(
         "command": command,
         "created": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
     }
+
+
+def _info_keys(recording: Recording) -> list[str]:
+    return sorted({key for t in recording.trajectories for info in t.infos for key in info})
 
 
 def _clear_demo_folder(folder: Path) -> None:

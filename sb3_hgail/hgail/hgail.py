@@ -25,6 +25,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, env_id_of, expert_data
+from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.hgail.losses import (
     discriminator_loss,
     discriminator_reward,
@@ -74,6 +75,8 @@ class HierGAIL(PPO):
     :param pretrain_transition_steps: gradient steps on T after the CVAE pre-training
     :param pretrain_transition_batch_size: demonstration steps per gradient step on T in pre-training (``None``: all)
     :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
+    :param normalize_states: standardise the states that the policy, T, Q and D see with the demonstrations' mean
+        and std (:class:`~sb3_hgail.common.normalize.StateNormalizer`), fixed for the run and saved with the model
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
     """
 
@@ -105,6 +108,7 @@ class HierGAIL(PPO):
         pretrain_transition_steps: int = 1000,
         pretrain_transition_batch_size: int | None = 512,
         pretrain_kl_coef: float = 0.1,
+        normalize_states: bool = False,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
@@ -128,11 +132,15 @@ class HierGAIL(PPO):
         self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
         self.pretrain_transition_batch_size = pretrain_transition_batch_size
         self.pretrain_kl_coef = pretrain_kl_coef
+        self.normalize_states = normalize_states
         self.pretrained = False
-        # On load, the demonstrations come back from the zip instead.
+        # On load, the demonstrations and their statistics come back from the zip instead.
         self.expert: ExpertData | None = None
+        self.state_normalizer: StateNormalizer | None = None
         if _init_setup_model:
             self.expert = expert_data(demonstrations, env_id, self.state_space, self.action_space)
+            if normalize_states:
+                self.state_normalizer = StateNormalizer.from_states(self.expert.observations)
             self._setup_model()
 
     @staticmethod
@@ -158,6 +166,7 @@ class HierGAIL(PPO):
         self.discriminator.optimizer = th.optim.Adam(self.discriminator.parameters(), lr=self.disc_lr)
         if self.env is not None:
             self.env.transition = self.transition
+            self.env.normalizer = self.state_normalizer
 
     def set_random_seed(self, seed: int | None = None) -> None:
         super().set_random_seed(seed)
@@ -168,6 +177,7 @@ class HierGAIL(PPO):
             env = self.wrap_latent_env(env, self.latent_dim, self.initial_latent, self.verbose)
         super().set_env(env, force_reset)
         env.transition = self.transition
+        env.normalizer = self.state_normalizer
         env.seed(self.seed)
 
     def _setup_learn(self, total_timesteps: int, *args, **kwargs) -> tuple[int, BaseCallback]:
@@ -248,11 +258,13 @@ class HierGAIL(PPO):
         }
 
     def _expert_states(self) -> th.Tensor:
-        """Demonstration states, normalised like the agent's when the env is under ``VecNormalize``."""
+        """Demonstration states, normalised as the agent's are (``VecNormalize``, then ``normalize_states``)."""
         states = self.expert.observations
         vec_normalize = self.get_vec_normalize_env()
         if vec_normalize is not None:
             states = vec_normalize.normalize_obs(states)
+        if self.state_normalizer is not None:
+            states = self.state_normalizer(states)
         return th.as_tensor(states, dtype=th.float32, device=self.device)
 
     def _minibatches(self, n: int, epochs: int):
@@ -366,6 +378,8 @@ class HierGAIL(PPO):
             raise ValueError(f"observation of shape {observation.shape} does not match the env's ({state_dim},)")
         single = observation.ndim == 1
         states = observation.reshape(-1, state_dim)
+        if self.state_normalizer is not None:
+            states = self.state_normalizer(states)
         n = len(states)
         if state is None:
             previous = initial_latents(n, self.latent_dim, self.initial_latent, self.latent_rng, deterministic)

@@ -7,6 +7,7 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
+from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.hgail.networks import TaskTransitionModel, initial_latents
 
 
@@ -34,6 +35,9 @@ class TaskTransitionVecEnv(VecEnvWrapper):
     :param latent_dim: size of the sub-task latent
     :param initial_latent: distribution of c_{-1}, ``"uniform"`` on [-1, 1]^d or ``"normal"``
     :param deterministic: take T's mean instead of sampling
+
+    With ``normalizer`` set (a :class:`~sb3_hgail.common.normalize.StateNormalizer`), the states are standardised
+    before T and the policy see them.
     """
 
     def __init__(self, venv: VecEnv, latent_dim: int, initial_latent: str = "uniform", deterministic: bool = False):
@@ -43,6 +47,7 @@ class TaskTransitionVecEnv(VecEnvWrapper):
         self.initial_latent = initial_latent
         self.deterministic = deterministic
         self.transition: TaskTransitionModel | None = None
+        self.normalizer: StateNormalizer | None = None
         self.rng = np.random.default_rng()
         self.latents = np.zeros((self.num_envs, latent_dim), dtype=np.float32)
         self.previous_latents = np.zeros_like(self.latents)
@@ -60,8 +65,11 @@ class TaskTransitionVecEnv(VecEnvWrapper):
             raise RuntimeError("TaskTransitionVecEnv has no task transition model yet; HierGAIL attaches it")
         return self.transition.next_latents(previous_latents, observations, self.deterministic, self.rng)
 
+    def _states(self, observations: np.ndarray) -> np.ndarray:
+        return observations if self.normalizer is None else self.normalizer(observations)
+
     def reset(self) -> VecEnvObs:
-        observations = self.venv.reset()
+        observations = self._states(self.venv.reset())
         self.previous_latents = self._initial(self.num_envs)
         self.latents = self._next(self.previous_latents, observations)
         return np.concatenate([observations, self.latents], axis=1)
@@ -72,12 +80,14 @@ class TaskTransitionVecEnv(VecEnvWrapper):
 
     def step_wait(self) -> VecEnvStepReturn:
         observations, rewards, dones, infos = self.venv.step_wait()
+        observations = self._states(observations)
         previous = self.latents.copy()
         for info, reward in zip(infos, rewards, strict=True):
             info["env_reward"] = float(reward)
         for i in np.flatnonzero(dones):
             terminal = infos[i].get("terminal_observation")
             if terminal is not None:
+                terminal = self._states(terminal)
                 # SB3 bootstraps timeouts from the value of the terminal observation, which needs its latent.
                 terminal_latent = self._next(previous[i : i + 1], terminal[None])[0]
                 infos[i]["terminal_observation"] = np.concatenate([terminal, terminal_latent])

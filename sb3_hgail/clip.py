@@ -1,0 +1,88 @@
+"""
+Render one episode of a HierGAIL agent offscreen, with its sub-task latent drawn beside it, as a GIF.
+
+    python -m sb3_hgail.clip results/models/FetchPickAndPlaceFlat-v1-hgail-seed0.zip --env FetchPickAndPlaceFlat-v1
+
+MuJoCo renders without a screen through EGL (the default here) or OSMesa: set ``MUJOCO_GL=osmesa`` to choose it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def record_episode(model: Any, env_id: str, seed: int = 0, size: int = 320) -> dict[str, Any]:
+    """Run one deterministic episode with ``model.predict``; returns its frames, latents, phases and outcome."""
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    import gymnasium as gym
+
+    env = gym.make(env_id, render_mode="rgb_array", width=size, height=size)
+    obs, info = env.reset(seed=seed)
+    frames, latents, phases = [env.render()], [], []
+    state, start, done = None, np.ones(1, dtype=bool), False
+    while not done:
+        action, state = model.predict(obs, state=state, episode_start=start, deterministic=True)
+        start = np.zeros(1, dtype=bool)
+        latents.append(np.asarray(state).ravel())
+        obs, _, terminated, truncated, info = env.step(action)
+        phases.append(info.get("phase", -1))
+        frames.append(env.render())
+        done = terminated or truncated
+    env.close()
+    return {"frames": frames, "latents": np.array(latents), "phases": np.array(phases), "info": info}
+
+
+def write_clip(model: Any, env_id: str, path: str | Path, seed: int = 0, fps: int = 10) -> dict[str, Any]:
+    """Write the GIF of one episode: the rendered scene on the left, the latent up to that step on the right."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from sb3_hgail.envs.fetch import PHASES
+
+    episode = record_episode(model, env_id, seed)
+    latents, steps = episode["latents"], np.arange(len(episode["latents"]))
+    images = []
+    for t, frame in enumerate(episode["frames"][1:]):
+        fig, (scene, plot) = plt.subplots(1, 2, figsize=(8, 3.6), gridspec_kw={"width_ratios": [1, 1.3]})
+        scene.imshow(frame)
+        scene.axis("off")
+        phase = int(episode["phases"][t])
+        scene.set_title(f"step {t + 1}, phase: {PHASES[phase] if 0 <= phase < len(PHASES) else '?'}", fontsize=9)
+        plot.plot(steps[: t + 1], latents[: t + 1])
+        plot.set_xlim(0, len(steps))
+        plot.set_ylim(latents.min() - 0.1, latents.max() + 0.1)
+        plot.set_xlabel("step")
+        plot.set_ylabel("sub-task latent c_t")
+        fig.tight_layout()
+        fig.canvas.draw()
+        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]))
+        plt.close(fig)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=1000 // fps, loop=0)
+    return episode
+
+
+def main(argv: list[str] | None = None) -> None:
+    from sb3_hgail import HierGAIL
+
+    parser = argparse.ArgumentParser(prog="python -m sb3_hgail.clip", description=__doc__.split("\n\n")[0])
+    parser.add_argument("model", type=Path, help="a saved HierGAIL zip")
+    parser.add_argument("--env", required=True, help="env id to run the episode in (it must render rgb_array)")
+    parser.add_argument("--out", type=Path, default=Path("clip.gif"))
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    episode = write_clip(HierGAIL.load(args.model), args.env, args.out, args.seed)
+    success = bool(episode["info"].get("is_success_standard", episode["info"].get("is_success", False)))
+    print(f"wrote {args.out}: {len(episode['latents'])} steps, success {success}")
+
+
+if __name__ == "__main__":
+    main()
