@@ -25,6 +25,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, env_id_of, expert_data
+from sb3_hgail.common.validation import Range, check_hyperparameters, check_layer_sizes
 from sb3_hgail.hgail.losses import (
     discriminator_loss,
     discriminator_reward,
@@ -37,6 +38,31 @@ from sb3_hgail.hgail.networks import Discriminator, Posterior, TaskTransitionMod
 from sb3_hgail.hgail.wrapper import TaskTransitionVecEnv
 
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
+
+POSITIVE, NON_NEGATIVE = Range(0, open_low=True), Range(0)
+AT_LEAST_ONE, COUNT = Range(1, integer=True), Range(0, integer=True)
+BATCH_SIZE = Range(1, integer=True, optional=True)
+# What each numeric argument of HierGAIL accepts; PPO checks its own.
+HYPERPARAMETER_RANGES = {
+    "latent_dim": AT_LEAST_ONE,
+    "mi_coef": NON_NEGATIVE,
+    "kl_limit": NON_NEGATIVE,  # finite: an infinite I_c turns the Lagrangian into 0 * inf = NaN
+    "beta_init": NON_NEGATIVE,
+    "beta_lr": NON_NEGATIVE,
+    "max_importance_weight": POSITIVE,  # a clip at 0 would zero the MI reward, below 0 flip it
+    "disc_lr": POSITIVE,
+    "posterior_lr": POSITIVE,
+    "transition_lr": POSITIVE,
+    "disc_epochs": AT_LEAST_ONE,
+    "posterior_epochs": AT_LEAST_ONE,
+    "transition_steps": AT_LEAST_ONE,
+    "transition_batch_size": BATCH_SIZE,
+    "aux_batch_size": AT_LEAST_ONE,
+    "pretrain_epochs": COUNT,
+    "pretrain_transition_steps": COUNT,
+    "pretrain_transition_batch_size": BATCH_SIZE,
+    "pretrain_kl_coef": NON_NEGATIVE,
+}
 
 
 class HierGAIL(PPO):
@@ -108,8 +134,10 @@ class HierGAIL(PPO):
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
-        if not isinstance(latent_dim, int | np.integer) or latent_dim < 1:
-            raise ValueError(f"latent_dim must be an integer >= 1, got {latent_dim!r}")
+        # All arguments are in locals() here, before anything else is defined.
+        check_hyperparameters(locals(), HYPERPARAMETER_RANGES)
+        if aux_net_arch is not None:
+            check_layer_sizes("aux_net_arch", aux_net_arch)
         self.latent_dim = int(latent_dim)
         self.initial_latent = initial_latent
         env_id = env_id_of(env)
@@ -195,9 +223,10 @@ class HierGAIL(PPO):
         )
         self.logger.record("pretrain/cvae_loss_first", losses[0])
         self.logger.record("pretrain/cvae_loss_last", losses[-1])
-        # In rounds of transition_steps, each with its dual step on beta, as in training.
-        for _ in range(max(1, self.pretrain_transition_steps // self.transition_steps)):
-            self._train_transition(self.pretrain_transition_batch_size)
+        # In rounds of transition_steps, each with its dual step on beta, as in training; the last may be shorter.
+        for done in range(0, self.pretrain_transition_steps, self.transition_steps):
+            steps = min(self.transition_steps, self.pretrain_transition_steps - done)
+            self._train_transition(self.pretrain_transition_batch_size, steps)
         self.pretrained = True
 
     def learn(
@@ -325,10 +354,11 @@ class HierGAIL(PPO):
         previous[starts] = th.as_tensor(fresh, device=self.device)
         return states, labels, previous
 
-    def _train_transition(self, batch_size: int | None) -> None:
+    def _train_transition(self, batch_size: int | None, steps: int | None = None) -> None:
+        """``steps`` (default ``transition_steps``) gradient steps on T's Lagrangian, then one dual step on beta."""
         states, labels, previous = self._transition_inputs()
         r = marginal(self.latent_dim, self.device)
-        for _ in range(self.transition_steps):
+        for _ in range(self.transition_steps if steps is None else steps):
             batch = slice(None)
             if batch_size is not None:
                 batch = th.randint(len(states), (min(batch_size, len(states)),), device=self.device)

@@ -1,0 +1,60 @@
+"""Checks of numeric hyperparameters at construction, so that a bad value fails there with its name and range."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, NamedTuple
+
+import numpy as np
+
+
+class Range(NamedTuple):
+    """
+    What a hyperparameter accepts.
+
+    :param low: the smallest accepted value
+    :param open_low: whether ``low`` itself is refused (a strict ``> low``)
+    :param integer: whether it must be an integer (``bool`` is not one here)
+    :param optional: whether ``None`` is accepted too
+    """
+
+    low: float
+    open_low: bool = False
+    integer: bool = False
+    optional: bool = False
+
+    def describe(self) -> str:
+        kind = "an integer" if self.integer else "a finite number"
+        bound = f"{'>' if self.open_low else '>='} {self.low:g}"
+        return f"{'None or ' if self.optional else ''}{kind} {bound}"
+
+    def accepts(self, value: Any) -> bool:
+        if value is None:
+            return self.optional
+        # bool is an int to Python, but latent_dim=True is a mistake, not a size of one.
+        if isinstance(value, bool | np.bool_):
+            return False
+        if self.integer and not isinstance(value, int | np.integer):
+            return False
+        if not isinstance(value, int | float | np.integer | np.floating) or not math.isfinite(value):
+            return False
+        return value > self.low if self.open_low else value >= self.low
+
+
+def check_range(name: str, value: Any, accepted: Range) -> None:
+    """Raise a ValueError naming ``name`` and what it accepts unless ``value`` lies in ``accepted``."""
+    if not accepted.accepts(value):
+        raise ValueError(f"{name} must be {accepted.describe()}, got {value!r}")
+
+
+def check_hyperparameters(values: dict[str, Any], ranges: dict[str, Range]) -> None:
+    """Check each of ``values`` named in ``ranges``; the first one out of its range raises a ValueError."""
+    for name, accepted in ranges.items():
+        check_range(name, values[name], accepted)
+
+
+def check_layer_sizes(name: str, sizes: Any) -> None:
+    """Hidden layer sizes: a list (or tuple) of integers >= 1, possibly empty (a linear map)."""
+    layer = Range(1, integer=True)
+    if not isinstance(sizes, list | tuple) or not all(layer.accepts(size) for size in sizes):
+        raise ValueError(f"{name} must be a list of integers >= 1, got {sizes!r}")
