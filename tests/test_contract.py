@@ -10,9 +10,21 @@ import numpy as np
 import pytest
 import torch as th
 from gymnasium import spaces
+from stable_baselines3.common.logger import Logger
 from test_hgail import tiny_model
+from torch import nn
+from torch.distributions import Independent, Normal
+
+from sb3_hgail import HierGAIL
+from sb3_hgail.hgail.networks import LOG_STD_MIN, marginal
 
 TOY_CAR_STATES = spaces.Box(-1.2, 0.6, (1,), dtype=np.float32)
+
+
+def quiet(model: HierGAIL) -> HierGAIL:
+    """A logger that keeps what is recorded in memory, so that the update steps can run outside learn()."""
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    return model
 
 
 # Hyperparameters, checked at construction.
@@ -72,3 +84,52 @@ def test_pretrain_takes_exactly_pretrain_transition_steps_on_t(toy_car_demos, st
     assert (int(state[0]["step"]) if state else 0) == expected
     unchanged = all(th.equal(a, b) for a, b in zip(before, model.transition.parameters(), strict=True))
     assert unchanged == (expected == 0)
+
+
+# The information bottleneck: kl_limit is per latent dimension.
+
+
+def test_a_sharp_transition_model_costs_about_one_and_a_half_nats_per_dimension():
+    """KL(N(mu, sigma) || N(0, 1)) = (sigma^2 + mu^2 - 1)/2 - log sigma, at least 1.51 nats at the std floor."""
+    sigma = math.exp(LOG_STD_MIN)
+    floor = 0.5 * (sigma**2 - 1) - math.log(sigma)
+    assert floor == pytest.approx(1.509, abs=1e-3)
+    for latent_dim in (1, 4):
+        sharp = Independent(Normal(th.zeros(latent_dim), th.full((latent_dim,), sigma)), 1)
+        kl = th.distributions.kl_divergence(sharp, marginal(latent_dim)).item()
+        assert kl == pytest.approx(latent_dim * floor, rel=1e-5)
+
+
+class ActionLabels(nn.Module):
+    """A posterior that labels each demonstration step with its sub-task, +1 for a push right and -1 otherwise."""
+
+    def __init__(self, latent_dim: int = 1):
+        super().__init__()
+        self.latent_dim = latent_dim
+
+    def forward(self, states, actions):
+        mean = (actions.reshape(-1, 1) == 2).float().repeat(1, self.latent_dim) * 2 - 1
+        return Independent(Normal(mean, th.ones_like(mean)), 1)
+
+
+def bottleneck_run(toy_car_demos, latent_dim: int, kl_limit: float, rounds: int = 150) -> HierGAIL:
+    model = quiet(tiny_model(demos=toy_car_demos, latent_dim=latent_dim, kl_limit=kl_limit, transition_lr=1e-2))
+    model.posterior = ActionLabels(latent_dim)
+    for _ in range(rounds):
+        model._train_transition(None)
+    return model
+
+
+def test_kl_limit_is_per_dimension_so_four_dimensions_keep_a_sharp_transition_model(toy_car_demos):
+    """
+    At latent_dim=4 a sharp T costs at least 6 nats. kl_limit=2.0 per dimension (I_c = 8 in all) lets it fit the labels;
+    the same 2.0 as a total (kl_limit=0.5 per dimension) makes beta grow and pushes T to the prior.
+    """
+    per_dimension = bottleneck_run(toy_car_demos, 4, 2.0)
+    assert per_dimension.logger.name_to_value["train/I_c"] == 8.0
+    as_total = bottleneck_run(toy_car_demos, 4, 0.5)
+    assert as_total.logger.name_to_value["train/I_c"] == 2.0
+    free, bound = per_dimension.logger.name_to_value, as_total.logger.name_to_value
+    assert per_dimension.beta < 0.1 < as_total.beta
+    assert bound["train/transition_kl"] < 0.8 * free["train/transition_kl"]
+    assert bound["train/transition_nll"] > free["train/transition_nll"] + 1.0

@@ -81,7 +81,8 @@ class HierGAIL(PPO):
     :param latent_dim: size of the sub-task latent c_t (the paper: 1 for the toy cars, 4 for Fetch)
     :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper) or ``"normal"``
     :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward
-    :param kl_limit: I_c of eq. (6), the bound on E[KL(T || r)] (the information bottleneck)
+    :param kl_limit: I_c of eq. (6) per latent dimension: the bound on E[KL(T || r)] (the information bottleneck)
+        is ``kl_limit * latent_dim``, since the KL of a diagonal Gaussian sums over dimensions
     :param beta_init: initial value of the dual variable beta
     :param beta_lr: alpha_beta of eq. (7), the dual variable's step size
     :param max_importance_weight: clip of the self-normalised importance weights w_t of eq. (3)
@@ -354,24 +355,33 @@ class HierGAIL(PPO):
         previous[starts] = th.as_tensor(fresh, device=self.device)
         return states, labels, previous
 
+    @property
+    def information_limit(self) -> float:
+        """
+        I_c, the bound on E[KL(T || r)]: ``kl_limit`` per latent dimension. The KL of a diagonal Gaussian sums over
+        dimensions, and at the std floor each costs at least 1.5 nats, so one total would bind harder as d grows.
+        """
+        return self.kl_limit * self.latent_dim
+
     def _train_transition(self, batch_size: int | None, steps: int | None = None) -> None:
         """``steps`` (default ``transition_steps``) gradient steps on T's Lagrangian, then one dual step on beta."""
         states, labels, previous = self._transition_inputs()
         r = marginal(self.latent_dim, self.device)
+        i_c = self.information_limit
         for _ in range(self.transition_steps if steps is None else steps):
             batch = slice(None)
             if batch_size is not None:
                 batch = th.randint(len(states), (min(batch_size, len(states)),), device=self.device)
             dist = self.transition(previous[batch], states[batch])
-            stats = transition_loss(dist, labels[batch], r, self.beta, self.kl_limit)
+            stats = transition_loss(dist, labels[batch], r, self.beta, i_c)
             self.transition.optimizer.zero_grad()
             stats.loss.backward()
             self.transition.optimizer.step()
-        self.beta = update_beta(self.beta, stats.kl.item(), self.kl_limit, self.beta_lr)
+        self.beta = update_beta(self.beta, stats.kl.item(), i_c, self.beta_lr)
         self.logger.record("train/transition_nll", stats.nll.item())
         self.logger.record("train/transition_kl", stats.kl.item())
         self.logger.record("train/beta", self.beta)
-        self.logger.record("train/I_c", self.kl_limit)
+        self.logger.record("train/I_c", i_c)
 
     # Acting: the latent is the recurrent state, carried across calls as in sb3-contrib's RecurrentPPO.
 
