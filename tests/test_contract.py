@@ -6,10 +6,12 @@ demonstrations outside the spaces), and the algorithm's own update steps checked
 import math
 import re
 
+import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
 from gymnasium import spaces
+from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.logger import Logger
 from test_hgail import tiny_model
 from torch import nn
@@ -25,6 +27,65 @@ def quiet(model: HierGAIL) -> HierGAIL:
     """A logger that keeps what is recorded in memory, so that the update steps can run outside learn()."""
     model.set_logger(Logger(folder=None, output_formats=[]))
     return model
+
+
+# predict: env observations s_t only, with the latent carried as the recurrent state.
+
+
+@pytest.mark.parametrize(
+    "observation, message",
+    [
+        (np.float32(-0.5), "a scalar"),
+        (np.zeros((0, 1), dtype=np.float32), "empty"),
+        (np.array([np.nan], dtype=np.float32), "NaN or infinite"),
+        (np.array([[-0.5], [np.inf]], dtype=np.float32), "NaN or infinite"),
+        (np.zeros((2, 1, 1), dtype=np.float32), r"shape \(2, 1, 1\)"),
+        (np.zeros((2, 3), dtype=np.float32), r"shape \(2, 3\)"),
+    ],
+)
+def test_predict_refuses_observations_it_cannot_read(toy_car_demos, observation, message):
+    model = tiny_model(demos=toy_car_demos)
+    with pytest.raises(ValueError, match=f"^observation .*{message}"):
+        model.predict(observation)
+
+
+def test_predict_takes_env_observations_and_the_latent_env_goes_through_the_policy(toy_car_demos):
+    """An observation of model.get_env() carries c_t already: predict refuses it and names the path that acts on it."""
+    model = tiny_model(demos=toy_car_demos)
+    env = model.get_env()
+    obs = env.reset()
+    assert obs.shape == (1, 2)
+    with pytest.raises(ValueError, match=r"model\.get_env\(\).*model\.policy\.predict"):
+        model.predict(obs)
+    actions, _ = model.policy.predict(obs, deterministic=True)
+    expected = model.policy.predict(obs.copy(), deterministic=True)[0]
+    np.testing.assert_array_equal(actions, expected)
+    env.step(actions)
+
+
+def test_full_state_observations_are_refused_by_a_position_only_model(toy_car_demos):
+    """(x, v) has the size of (x, c): it must not be read as a position with its latent."""
+    model = tiny_model(demos=toy_car_demos)
+    with pytest.raises(ValueError, match=r"shape \(1, 2\)"):
+        evaluate_policy(model, gym.make("MountainToyCarFullState-v1"), n_eval_episodes=1)
+
+
+def test_predict_checks_state_and_episode_start_against_the_batch(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos)
+    obs = np.full((3, 1), -0.5, dtype=np.float32)
+    with pytest.raises(ValueError, match=r"^state of shape \(2, 1\) .*\(3, 1\)"):
+        model.predict(obs, state=np.zeros((2, 1), dtype=np.float32))
+    with pytest.raises(ValueError, match=r"^state of shape \(3,\)"):
+        model.predict(obs, state=np.zeros(3, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"^state .*NaN"):
+        model.predict(obs, state=np.full((3, 1), np.nan, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"^episode_start of shape \(2,\) .*\(3,\)"):
+        model.predict(obs, episode_start=np.array([True, False]))
+    # A single observation takes a single latent and one flag, as plot_latent and rl-zoo's enjoy pass them.
+    action, latent = model.predict(obs[0], state=np.zeros(1, dtype=np.float32), episode_start=np.ones(1, dtype=bool))
+    assert np.ndim(action) == 0 and latent.shape == (1,)
+    with pytest.raises(ValueError, match=r"^state of shape \(2,\)"):
+        model.predict(obs[0], state=np.zeros(2, dtype=np.float32))
 
 
 # Hyperparameters, checked at construction.

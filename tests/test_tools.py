@@ -81,8 +81,9 @@ def test_latent_plot_records_an_episode(tmp_path, toy_car_demos):
     assert (tmp_path / "latent.png").stat().st_size > 10_000
     n = len(episode["latent"])
     assert episode["observation"].shape == (n, 1) and episode["action"].shape == (n, 1) and n == 400
-    # The plotted latents are those predict() carried: replaying them gives the same actions.
-    actions, _ = model.predict(np.concatenate([episode["observation"], episode["latent"]], axis=1), deterministic=True)
+    # The plotted latents are those predict() carried: the policy, acting on (s_t, c_t), gives the same actions.
+    observations = np.concatenate([episode["observation"], episode["latent"]], axis=1)
+    actions, _ = model.policy.predict(observations, deterministic=True)
     np.testing.assert_array_equal(actions, episode["action"].ravel())
 
 

@@ -395,30 +395,70 @@ class HierGAIL(PPO):
         """
         Act on env observations s_t and return ``(actions, latents)``; pass the latents back as ``state``.
 
-        Observations that already carry a latent (from ``model.get_env()``) are acted on as they are.
+        The latent is the recurrent state: each call draws c_t ~ T(. | c_{t-1}, s_t) (T's mean when deterministic)
+        and acts with pi(a_t | s_t, c_t). ``observation`` is always what the env itself returns, without a latent.
+        The observations of ``model.get_env()`` are not: its wrapper has drawn c_t and appended it already, so act
+        on those with ``model.policy.predict(observation)``.
+
+        :param observation: s_t, of shape ``(state_dim,)`` or ``(n_envs, state_dim)``
+        :param state: c_{t-1} of each env as the last call returned it, of shape ``(n_envs, latent_dim)`` (or
+            ``(latent_dim,)`` with a single observation); ``None`` draws a fresh c_{-1} for each
+        :param episode_start: ``(n_envs,)`` flags of the envs whose episode begins with this observation; they
+            start from a fresh c_{-1} whatever ``state`` says
+        :param deterministic: act with T's mean latent (from c_{-1} = 0) and the policy's mode
+        :return: the actions and the latents c_t, the ``state`` to pass to the next call
+        :raises ValueError: if an argument does not fit the env's states or the batch, or holds NaN
         """
-        observation = np.asarray(observation, dtype=np.float32)
-        full_dim, state_dim = self.observation_space.shape[0], self.state_space.shape[0]
-        if observation.shape[-1] == full_dim:
-            actions, _ = self.policy.predict(observation, deterministic=deterministic)
-            return actions, observation[..., -self.latent_dim :]
-        if observation.shape[-1] != state_dim:
-            raise ValueError(f"observation of shape {observation.shape} does not match the env's ({state_dim},)")
-        single = observation.ndim == 1
-        states = observation.reshape(-1, state_dim)
+        states, single = self._env_states(observation)
         n = len(states)
-        if state is None:
-            previous = initial_latents(n, self.latent_dim, self.initial_latent, self.latent_rng, deterministic)
-        else:
-            previous = np.array(state, dtype=np.float32).reshape(n, self.latent_dim)
+        previous = self._previous_latents(state, n, single, deterministic)
         if episode_start is not None:
-            starts = np.asarray(episode_start, dtype=bool).reshape(n)
+            starts = _episode_starts(episode_start, n, single)
             previous[starts] = initial_latents(
                 int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng, deterministic
             )
         latents = self.transition.next_latents(previous, states, deterministic, self.latent_rng)
         actions, _ = self.policy.predict(np.concatenate([states, latents], axis=1), deterministic=deterministic)
         return (actions[0], latents[0]) if single else (actions, latents)
+
+    def _env_states(self, observation: Any) -> tuple[np.ndarray, bool]:
+        """``observation`` as a batch of env states, and whether it was a single one."""
+        state_dim = self.state_space.shape[0]
+        expected = f"({state_dim},) or (n_envs, {state_dim})"
+        try:
+            observation = np.asarray(observation, dtype=np.float32)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"observation must be an array of shape {expected}, got {observation!r}") from error
+        if observation.ndim == 0:
+            raise ValueError(f"observation is a scalar, {observation}; expected an array of shape {expected}")
+        if observation.size == 0:
+            raise ValueError(f"observation of shape {observation.shape} is empty; expected shape {expected}")
+        if observation.ndim > 2 or observation.shape[-1] != state_dim:
+            hint = ""
+            if observation.ndim <= 2 and observation.shape[-1] == state_dim + self.latent_dim:
+                hint = (
+                    " (without the latent: observations of model.get_env() carry c_t already, "
+                    "and model.policy.predict acts on them)"
+                )
+            raise ValueError(f"observation of shape {observation.shape} does not fit the env's, {expected}{hint}")
+        if not np.isfinite(observation).all():
+            raise ValueError("observation holds NaN or infinite values")
+        return observation.reshape(-1, state_dim), observation.ndim == 1
+
+    def _previous_latents(self, state: Any, n: int, single: bool, deterministic: bool) -> np.ndarray:
+        """c_{t-1} for a batch of ``n``: ``state`` checked against it, or fresh latents if ``state`` is None."""
+        if state is None:
+            return initial_latents(n, self.latent_dim, self.initial_latent, self.latent_rng, deterministic)
+        previous = np.array(state, dtype=np.float32)  # a copy: the episode starts are written into it
+        accepted = [(n, self.latent_dim), *([(self.latent_dim,)] if single else [])]
+        if previous.shape not in accepted:
+            raise ValueError(
+                f"state of shape {previous.shape} does not fit {n} observation(s): expected "
+                f"{' or '.join(map(str, accepted))}, the latents that predict returned"
+            )
+        if not np.isfinite(previous).all():
+            raise ValueError("state holds NaN or infinite latents")
+        return previous.reshape(n, self.latent_dim)
 
     # Save and load: the networks, their optimisers, beta and the demonstrations travel in the zip.
 
@@ -437,3 +477,12 @@ class HierGAIL(PPO):
             data, _, _ = load_from_zip_file(path, device=device, custom_objects=kwargs.get("custom_objects"))
             env = cls.wrap_latent_env(env, data["latent_dim"], data["initial_latent"], data.get("verbose", 0))
         return super().load(path, env=env, device=device, **kwargs)
+
+
+def _episode_starts(episode_start: Any, n: int, single: bool) -> np.ndarray:
+    """``episode_start`` checked against a batch of ``n`` observations, as booleans."""
+    starts = np.asarray(episode_start)
+    accepted = [(n,), *([()] if single else [])]
+    if starts.shape not in accepted:
+        raise ValueError(f"episode_start of shape {starts.shape} does not fit {n} observation(s): expected {(n,)}")
+    return starts.astype(bool).reshape(n)
