@@ -12,10 +12,8 @@ evaluation envs up with HierGAIL's training env (see there).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import sys
-import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import optuna
@@ -26,11 +24,11 @@ import rl_zoo3.hyperparams_opt
 import rl_zoo3.train
 import rl_zoo3.utils
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
+from stable_baselines3.common.vec_env import VecEnv
 
 import sb3_hgail  # noqa: F401  (registers the compound-task envs, so --gym-packages is not needed)
 from sb3_hgail.common.config import DEFAULT_CONFIG
-from sb3_hgail.hgail import HierGAIL
+from sb3_hgail.hgail import HierGAIL, LatentSlotVecEnv
 
 ALGO_NAME = "hgail"
 # Where rl-zoo3's train writes runs by default, which its enjoy does not look in by default.
@@ -92,48 +90,18 @@ def is_latent_algo(name: str) -> bool:
     return isinstance(algo, type) and issubclass(algo, HierGAIL)
 
 
-class _EvalLatentSlot(VecEnvWrapper):
-    """
-    A pass-through wrapper that gives an evaluation env the same wrapper depth as HierGAIL's training env.
-
-    SB3's ``sync_envs_normalization`` walks the training and evaluation wrappers in step; HierGAIL's training
-    env has its task-transition wrapper outside ``VecNormalize``, which the evaluation env (acting through
-    ``HierGAIL.predict``, which steps T itself) does not need. Without this slot the walk compares
-    ``VecNormalize`` with the bare ``VecEnv`` and fails as soon as ``normalize`` is set.
-    """
-
-    def reset(self):
-        return self.venv.reset()
-
-    def step_wait(self):
-        return self.venv.step_wait()
-
-
 class LatentExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
-    """rl-zoo3's experiment manager, with evaluation envs that line up with HierGAIL's training env."""
+    """
+    rl-zoo3's experiment manager, with evaluation envs that line up with HierGAIL's training env: each is made
+    under a :class:`~sb3_hgail.hgail.wrapper.LatentSlotVecEnv`, as ``HierGAIL.learn`` would put it for any
+    ``EvalCallback``, so that every env rl-zoo3 holds is the one its callbacks use.
+    """
 
     def create_envs(self, n_envs: int, eval_env: bool = False, no_log: bool = False) -> VecEnv:
         env = super().create_envs(n_envs, eval_env=eval_env, no_log=no_log)
         if eval_env and is_latent_algo(self.algo):
-            env = _EvalLatentSlot(env)
+            env = LatentSlotVecEnv(env)
         return env
-
-    @contextlib.contextmanager
-    def _expected_env_types(self) -> Iterator[None]:
-        # SB3's EvalCallback warns when the training env is not of the evaluation env's type, which for HierGAIL
-        # is by design (only the training env steps T); other algorithms keep the warning.
-        with warnings.catch_warnings():
-            if is_latent_algo(self.algo):
-                warnings.filterwarnings("ignore", message="Training and eval env are not of the same type")
-            yield
-
-    def learn(self, model: BaseAlgorithm) -> None:
-        with self._expected_env_types():
-            super().learn(model)
-
-    def objective(self, trial: optuna.Trial) -> float:
-        with self._expected_env_types():
-            return super().objective(trial)
 
 
 def _option(argv: Sequence[str], *names: str) -> str | None:

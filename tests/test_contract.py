@@ -5,19 +5,23 @@ demonstrations outside the spaces), and the algorithm's own update steps checked
 
 import math
 import re
+import warnings
 
 import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
 from gymnasium import spaces
+from stable_baselines3.common.callbacks import EvalCallback
+from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.logger import Logger
+from stable_baselines3.common.vec_env import VecNormalize, sync_envs_normalization
 from test_hgail import tiny_model
 from torch import nn
 from torch.distributions import Independent, Normal
 
-from sb3_hgail import HierGAIL
+from sb3_hgail import HierGAIL, LatentSlotVecEnv
 from sb3_hgail.hgail.networks import LOG_STD_MIN, marginal
 
 TOY_CAR_STATES = spaces.Box(-1.2, 0.6, (1,), dtype=np.float32)
@@ -86,6 +90,40 @@ def test_predict_checks_state_and_episode_start_against_the_batch(toy_car_demos)
     assert np.ndim(action) == 0 and latent.shape == (1,)
     with pytest.raises(ValueError, match=r"^state of shape \(2,\)"):
         model.predict(obs[0], state=np.zeros(2, dtype=np.float32))
+
+
+# EvalCallback on a VecNormalize eval env, from Python.
+
+
+def test_eval_callback_with_vec_normalize_through_the_python_api(toy_car_continuous_demos):
+    env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=0), norm_reward=False)
+    eval_env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=1), training=False, norm_reward=False)
+    model = tiny_model(env, toy_car_continuous_demos, pretrain_epochs=1, pretrain_transition_steps=1)
+    callback = EvalCallback(eval_env, eval_freq=64, n_eval_episodes=1, warn=False)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model.learn(64, callback=callback)
+    assert not [w for w in caught if "not of the same type" in str(w.message)], [str(w.message) for w in caught]
+    assert np.isfinite(callback.last_mean_reward), "the evaluation ran"
+    # The eval env got the training statistics, and is the user's env still, behind the slot.
+    np.testing.assert_array_equal(eval_env.obs_rms.mean, env.obs_rms.mean)
+    assert isinstance(callback.eval_env, LatentSlotVecEnv) and callback.eval_env.venv is eval_env
+
+
+def test_latent_slot_lines_a_users_eval_env_up_with_the_training_env(toy_car_continuous_demos):
+    env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=0))
+    model = tiny_model(env, toy_car_continuous_demos)
+    model.get_env().reset()
+    eval_env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=1), training=False)
+    sync_envs_normalization(model.get_env(), LatentSlotVecEnv(eval_env))
+    np.testing.assert_array_equal(eval_env.obs_rms.mean, env.obs_rms.mean)
+
+
+def test_eval_callback_on_a_latent_env_is_refused(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos)
+    eval_env = HierGAIL.wrap_latent_env("MountainToyCar-v1", 1, "uniform")
+    with pytest.raises(ValueError, match=r"EvalCallback's eval env .*TaskTransitionVecEnv"):
+        model.learn(64, callback=EvalCallback(eval_env, eval_freq=64, n_eval_episodes=1))
 
 
 # Hyperparameters, checked at construction.

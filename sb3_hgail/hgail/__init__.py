@@ -1,4 +1,4 @@
 from sb3_hgail.hgail.hgail import HierGAIL
-from sb3_hgail.hgail.wrapper import TaskTransitionVecEnv
+from sb3_hgail.hgail.wrapper import LatentSlotVecEnv, TaskTransitionVecEnv
 
-__all__ = ["HierGAIL", "TaskTransitionVecEnv"]
+__all__ = ["HierGAIL", "LatentSlotVecEnv", "TaskTransitionVecEnv"]

@@ -8,6 +8,7 @@ trains T on demonstrations labelled by Q, under an information bottleneck with d
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -16,10 +17,10 @@ from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import maybe_make_env
 from stable_baselines3.common.buffers import RolloutBuffer
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback, EventCallback
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.save_util import load_from_zip_file
-from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 from stable_baselines3.common.utils import obs_as_tensor
 from stable_baselines3.common.vec_env import VecEnv
 
@@ -35,7 +36,7 @@ from sb3_hgail.hgail.losses import (
     update_beta,
 )
 from sb3_hgail.hgail.networks import Discriminator, Posterior, TaskTransitionModel, initial_latents, marginal
-from sb3_hgail.hgail.wrapper import TaskTransitionVecEnv
+from sb3_hgail.hgail.wrapper import LatentSlotVecEnv, TaskTransitionVecEnv
 
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
 
@@ -460,6 +461,13 @@ class HierGAIL(PPO):
             raise ValueError("state holds NaN or infinite latents")
         return previous.reshape(n, self.latent_dim)
 
+    # Callbacks: an EvalCallback's env lines up with the training env's wrappers.
+
+    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
+        for eval_callback in _eval_callbacks(callback):
+            eval_callback.eval_env = _eval_env_slot(eval_callback.eval_env)
+        return super()._init_callback(callback, progress_bar)
+
     # Save and load: the networks, their optimisers, beta and the demonstrations travel in the zip.
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
@@ -486,3 +494,28 @@ def _episode_starts(episode_start: Any, n: int, single: bool) -> np.ndarray:
     if starts.shape not in accepted:
         raise ValueError(f"episode_start of shape {starts.shape} does not fit {n} observation(s): expected {(n,)}")
     return starts.astype(bool).reshape(n)
+
+
+def _eval_callbacks(callback: MaybeCallback) -> Iterator[EvalCallback]:
+    """The EvalCallbacks among ``callback``, a callback, a list of them, or a CallbackList, and their children."""
+    if isinstance(callback, list | tuple | CallbackList):
+        for child in callback.callbacks if isinstance(callback, CallbackList) else callback:
+            yield from _eval_callbacks(child)
+        return
+    if isinstance(callback, EvalCallback):
+        yield callback
+    if isinstance(callback, EventCallback) and callback.callback is not None:
+        yield from _eval_callbacks(callback.callback)
+
+
+def _eval_env_slot(eval_env: VecEnv) -> VecEnv:
+    """
+    ``eval_env`` under a :class:`LatentSlotVecEnv`, in the place of the training env's latent wrapper, so that SB3's
+    ``sync_envs_normalization`` finds each ``VecNormalize`` at the same depth in both, and its type check passes.
+    """
+    if isinstance(eval_env, TaskTransitionVecEnv):
+        raise ValueError(
+            "EvalCallback's eval env is wrapped in TaskTransitionVecEnv, so its observations carry a latent; "
+            "pass the plain env (under VecNormalize if the training env is): HierGAIL.predict draws the latent itself"
+        )
+    return eval_env if isinstance(eval_env, LatentSlotVecEnv) else LatentSlotVecEnv(eval_env)

@@ -19,7 +19,26 @@ def latent_observation_space(observation_space: spaces.Space, latent_dim: int) -
     return spaces.Box(low, high, dtype=np.float32)
 
 
-class TaskTransitionVecEnv(VecEnvWrapper):
+class LatentSlotVecEnv(VecEnvWrapper):
+    """
+    A pass-through wrapper that stands, in an evaluation env, where :class:`TaskTransitionVecEnv` stands in the
+    training env.
+
+    HierGAIL's training env has the latent wrapper outside ``VecNormalize``; an evaluation env needs none, since
+    ``HierGAIL.predict`` steps T itself. SB3's ``sync_envs_normalization`` walks the two envs' wrappers in step,
+    so without this slot it compares ``VecNormalize`` with the bare env and fails. ``HierGAIL.learn`` puts the
+    env of every ``EvalCallback`` under one; wrap an eval env yourself to call ``sync_envs_normalization``
+    directly. As ``TaskTransitionVecEnv`` subclasses it, ``EvalCallback`` also finds the two envs of one type.
+    """
+
+    def reset(self) -> VecEnvObs:
+        return self.venv.reset()
+
+    def step_wait(self) -> VecEnvStepReturn:
+        return self.venv.step_wait()
+
+
+class TaskTransitionVecEnv(LatentSlotVecEnv):
     """
     Draws the sub-task latent c_t ~ T(. | c_{t-1}, s_t) at every step and appends it to the observation.
 
