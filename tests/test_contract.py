@@ -6,12 +6,14 @@ demonstrations outside the spaces), and the algorithm's own update steps checked
 import math
 import re
 import warnings
+import zipfile
 
 import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
 from gymnasium import spaces
+from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import EvalCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
@@ -183,6 +185,47 @@ def test_pretrain_takes_exactly_pretrain_transition_steps_on_t(toy_car_demos, st
     assert (int(state[0]["step"]) if state else 0) == expected
     unchanged = all(th.equal(a, b) for a, b in zip(before, model.transition.parameters(), strict=True))
     assert unchanged == (expected == 0)
+
+
+# Loading a file that is not a HierGAIL model.
+
+
+def count_zip_opens(monkeypatch) -> list[int]:
+    opened = []
+    original = zipfile.ZipFile.__init__
+
+    def counting_init(self, *args, **kwargs):
+        opened.append(1)
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(zipfile.ZipFile, "__init__", counting_init)
+    return opened
+
+
+@pytest.mark.parametrize("with_env", [False, True])
+def test_load_says_a_ppo_zip_is_not_a_hierGAIL_model(tmp_path, with_env):
+    PPO("MlpPolicy", "MountainToyCar-v1", n_steps=16, batch_size=16).save(tmp_path / "ppo.zip")
+    env = gym.make("MountainToyCar-v1") if with_env else None
+    with pytest.raises(ValueError, match=r"ppo\.zip is not a HierGAIL model: .*latent_dim.*PPO\.load"):
+        HierGAIL.load(tmp_path / "ppo.zip", env=env)
+
+
+@pytest.mark.parametrize("with_env", [False, True])
+def test_load_says_a_truncated_zip_is_not_a_hierGAIL_model(tmp_path, toy_car_demos, with_env):
+    tiny_model(demos=toy_car_demos).save(tmp_path / "model.zip")
+    saved = (tmp_path / "model.zip").read_bytes()
+    for cut, name in ((len(saved) // 2, "half.zip"), (len(saved) - 100, "tail.zip"), (10, "head.zip")):
+        (tmp_path / name).write_bytes(saved[:cut])
+        env = gym.make("MountainToyCar-v1") if with_env else None
+        with pytest.raises(ValueError, match=rf"{name} is not a HierGAIL model: "):
+            HierGAIL.load(tmp_path / name, env=env)
+
+
+def test_load_reads_the_zip_once(tmp_path, toy_car_demos, monkeypatch):
+    tiny_model(demos=toy_car_demos).save(tmp_path / "model.zip")
+    opened = count_zip_opens(monkeypatch)
+    loaded = HierGAIL.load(tmp_path / "model.zip", env=gym.make("MountainToyCar-v1"))
+    assert len(opened) == 1 and loaded.latent_dim == 1
 
 
 # The information bottleneck: kl_limit is per latent dimension.

@@ -9,6 +9,7 @@ trains T on demonstrations labelled by Q, under an information bottleneck with d
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -19,9 +20,9 @@ from stable_baselines3.common.base_class import maybe_make_env
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback, EventCallback
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
-from stable_baselines3.common.save_util import load_from_zip_file
+from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
-from stable_baselines3.common.utils import obs_as_tensor
+from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tensor
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
@@ -479,12 +480,44 @@ class HierGAIL(PPO):
 
     @classmethod
     def load(
-        cls: type[SelfHierGAIL], path, env: GymEnv | None = None, device: th.device | str = "auto", **kwargs
+        cls: type[SelfHierGAIL],
+        path,
+        env: GymEnv | None = None,
+        device: th.device | str = "auto",
+        custom_objects: dict[str, Any] | None = None,
+        print_system_info: bool = False,
+        force_reset: bool = True,
+        **kwargs,
     ) -> SelfHierGAIL:
-        if env is not None and not isinstance(env, TaskTransitionVecEnv):
-            data, _, _ = load_from_zip_file(path, device=device, custom_objects=kwargs.get("custom_objects"))
-            env = cls.wrap_latent_env(env, data["latent_dim"], data["initial_latent"], data.get("verbose", 0))
-        return super().load(path, env=env, device=device, **kwargs)
+        """
+        Load a model saved by :meth:`save`, as SB3's ``load`` does, reading the zip once.
+
+        ``env`` may be a plain env: it is wrapped in :class:`TaskTransitionVecEnv` with the saved ``latent_dim``.
+
+        :raises ValueError: if the file is not a HierGAIL model (another algorithm's zip, or a truncated file)
+        """
+        data, params, pytorch_variables = _read_model_zip(path, device, custom_objects, print_system_info)
+        data.setdefault("policy_kwargs", {}).pop("device", None)
+        if "policy_kwargs" in kwargs and kwargs["policy_kwargs"] != data["policy_kwargs"]:
+            raise ValueError(f"policy_kwargs {kwargs['policy_kwargs']} differ from the saved {data['policy_kwargs']}")
+        if env is not None:
+            if not isinstance(env, TaskTransitionVecEnv):
+                env = cls.wrap_latent_env(env, data["latent_dim"], data["initial_latent"], data.get("verbose", 0))
+            check_for_correct_spaces(env, data["observation_space"], data["action_space"])
+            if force_reset:
+                data["_last_obs"] = None  # reset before training, as SB3 does
+            data["n_envs"] = env.num_envs
+        model = cls(policy=data["policy_class"], env=env, device=device, _init_setup_model=False)
+        model.__dict__.update(data)
+        model.__dict__.update(kwargs)
+        model._setup_model()
+        model.set_parameters(params, exact_match=True, device=device)
+        for name, value in (pytorch_variables or {}).items():
+            if value is not None:
+                recursive_setattr(model, f"{name}.data", value.data)
+        if model.use_sde:
+            model.policy.reset_noise()
+        return model
 
 
 def _episode_starts(episode_start: Any, n: int, single: bool) -> np.ndarray:
@@ -519,3 +552,31 @@ def _eval_env_slot(eval_env: VecEnv) -> VecEnv:
             "pass the plain env (under VecNormalize if the training env is): HierGAIL.predict draws the latent itself"
         )
     return eval_env if isinstance(eval_env, LatentSlotVecEnv) else LatentSlotVecEnv(eval_env)
+
+
+def _read_model_zip(path, device, custom_objects, print_system_info) -> tuple[dict, dict, dict | None]:
+    """What SB3's ``save`` wrote, checked to be a HierGAIL model; a ValueError says what the file is otherwise."""
+    name = str(path) if isinstance(path, str | Path) else "the given file"
+    try:
+        data, params, pytorch_variables = load_from_zip_file(
+            path, device=device, custom_objects=custom_objects, print_system_info=print_system_info
+        )
+    except FileNotFoundError:
+        raise
+    except Exception as error:
+        raise ValueError(
+            f"{name} is not a HierGAIL model: it cannot be read as a Stable-Baselines3 zip "
+            f"(truncated or not written by save()): {type(error).__name__}: {error}"
+        ) from error
+    if data is None or not params:
+        missing = "its data" if data is None else "its network parameters"
+        raise ValueError(f"{name} is not a HierGAIL model: the zip lacks {missing} (truncated, or not written by save())")
+    lacking = [key for key in ("latent_dim", "initial_latent") if key not in data]
+    lacking += [key for key in ("transition", "posterior", "discriminator") if key not in params]
+    if lacking:
+        raise ValueError(
+            f"{name} is not a HierGAIL model: it is a Stable-Baselines3 zip with policy "
+            f"{getattr(data.get('policy_class'), '__name__', '?')} but without HierGAIL's {', '.join(lacking)}. "
+            f"Another algorithm saved it; load it with that algorithm, e.g. PPO.load"
+        )
+    return data, params, pytorch_variables
