@@ -3,6 +3,7 @@ The SB3 contract and the inputs HierGAIL refuses (predict, EvalCallback with Vec
 demonstrations outside the spaces), and the algorithm's own update steps checked against hand-worked values.
 """
 
+import logging
 import math
 import re
 import warnings
@@ -13,6 +14,7 @@ import numpy as np
 import pytest
 import torch as th
 from gymnasium import spaces
+from imitation.data.types import Trajectory
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import EvalCallback
 from stable_baselines3.common.env_util import make_vec_env
@@ -24,6 +26,8 @@ from torch import nn
 from torch.distributions import Independent, Normal
 
 from sb3_hgail import HierGAIL, LatentSlotVecEnv
+from sb3_hgail.common.expert import expert_data
+from sb3_hgail.demos import load
 from sb3_hgail.hgail.networks import LOG_STD_MIN, marginal
 
 TOY_CAR_STATES = spaces.Box(-1.2, 0.6, (1,), dtype=np.float32)
@@ -226,6 +230,76 @@ def test_load_reads_the_zip_once(tmp_path, toy_car_demos, monkeypatch):
     opened = count_zip_opens(monkeypatch)
     loaded = HierGAIL.load(tmp_path / "model.zip", env=gym.make("MountainToyCar-v1"))
     assert len(opened) == 1 and loaded.latent_dim == 1
+
+
+# Demonstrations outside the spaces.
+
+
+def continuous_trajectory(actions) -> Trajectory:
+    actions = np.asarray(actions, dtype=np.float32).reshape(-1, 1)
+    obs = np.full((len(actions) + 1, 1), -0.5, dtype=np.float32)
+    return Trajectory(obs=obs, acts=actions, infos=None, terminal=True)
+
+
+def test_out_of_bound_box_actions_are_clipped_with_a_warning(caplog):
+    trajectory = continuous_trajectory([0.5, 1.5, -3.0, 1.0])
+    with caplog.at_level(logging.WARNING, logger="sb3_hgail"):
+        (clipped,) = load([trajectory], "MountainToyCarContinuous-v1")
+    np.testing.assert_array_equal(clipped.acts[:, 0], [0.5, 1.0, -1.0, 1.0])
+    message = caplog.text
+    assert "trajectory 0 of the given list" in message and "2 of 4 actions" in message and "clipped" in message
+    np.testing.assert_array_equal(trajectory.acts[:, 0], [0.5, 1.5, -3.0, 1.0], err_msg="the caller's arrays stay as given")
+    box = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+    with caplog.at_level(logging.WARNING, logger="sb3_hgail"):
+        expert = expert_data([trajectory], None, TOY_CAR_STATES, box)
+    assert expert.actions.min() == -1.0 and expert.actions.max() == 1.0
+
+
+def test_actions_inside_the_bounds_give_no_warning(caplog):
+    with caplog.at_level(logging.WARNING, logger="sb3_hgail"):
+        (kept,) = load([continuous_trajectory([0.5, 1.0, -1.0])], "MountainToyCarContinuous-v1")
+    assert not caplog.records and kept.acts.max() == 1.0
+
+
+def integer_trajectory(actions) -> Trajectory:
+    actions = np.asarray(actions, dtype=np.int64)
+    return Trajectory(obs=np.zeros((len(actions) + 1, 1), dtype=np.float32), acts=actions, infos=None, terminal=True)
+
+
+def test_multi_discrete_and_multi_binary_demonstrations_are_checked_by_the_loader():
+    multi = spaces.MultiDiscrete([3, 2])
+    (kept,) = load([integer_trajectory([[2, 1], [0, 0]])], observation_space=TOY_CAR_STATES, action_space=multi)
+    assert kept.acts.shape == (2, 2)
+    with pytest.raises(ValueError, match=r"action \[0, 2\] at step 1, the given space expects .*MultiDiscrete"):
+        load([integer_trajectory([[2, 1], [0, 2]])], observation_space=TOY_CAR_STATES, action_space=multi)
+    with pytest.raises(ValueError, match=r"action \[1, 3\] at step 0.*MultiBinary"):
+        load([integer_trajectory([[1, 3]])], observation_space=TOY_CAR_STATES, action_space=spaces.MultiBinary(2))
+    with pytest.raises(ValueError, match="cannot check actions against Tuple"):
+        tuple_space = spaces.Tuple([spaces.Discrete(2)])
+        load([integer_trajectory([0])], observation_space=TOY_CAR_STATES, action_space=tuple_space)
+
+
+@pytest.mark.parametrize("action_space", [spaces.MultiDiscrete([3, 2]), spaces.MultiBinary(2), spaces.Discrete(3, start=1)])
+def test_hierGAIL_refuses_action_spaces_it_cannot_encode(action_space):
+    demos = [integer_trajectory([[1, 1], [0, 1]] if action_space.shape else [1, 2])]
+    with pytest.raises(ValueError, match=f"HierGAIL takes Discrete .* or Box actions, got {re.escape(str(action_space))}"):
+        expert_data(demos, None, TOY_CAR_STATES, action_space)
+
+
+def test_hierGAIL_refuses_a_multi_discrete_env_at_construction():
+    class TwoKnobs(gym.Env):
+        observation_space = TOY_CAR_STATES
+        action_space = spaces.MultiDiscrete([3, 3])
+
+        def reset(self, seed=None, options=None):
+            return np.zeros(1, dtype=np.float32), {}
+
+        def step(self, action):
+            return np.zeros(1, dtype=np.float32), 0.0, True, False, {}
+
+    demos = [integer_trajectory([[1, 1], [0, 2]])]
+    with pytest.raises(ValueError, match=r"MultiDiscrete\(\[3 3\]\)"):
+        HierGAIL("MlpPolicy", TwoKnobs(), demonstrations=demos, n_steps=16, batch_size=16)
 
 
 # The information bottleneck: kl_limit is per latent dimension.

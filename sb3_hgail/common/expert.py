@@ -31,6 +31,16 @@ def env_id_of(env: Any) -> str | None:
     return None if spec is None else spec.id
 
 
+def check_action_space(action_space: spaces.Space) -> None:
+    """Q and D read actions one-hot (``Discrete`` from 0) or as floats (``Box``): refuse any other space."""
+    if isinstance(action_space, spaces.Box) or (isinstance(action_space, spaces.Discrete) and action_space.start == 0):
+        return
+    raise ValueError(
+        f"HierGAIL takes Discrete (starting at 0) or Box actions, got {action_space}: "
+        "its posterior and discriminator have no encoding for other action spaces"
+    )
+
+
 def expert_data(
     demonstrations: Any, env_id: str | None, observation_space: spaces.Space, action_space: spaces.Space
 ) -> ExpertData:
@@ -40,6 +50,7 @@ def expert_data(
     """
     from sb3_hgail.demos import load
 
+    check_action_space(action_space)
     if demonstrations is None and env_id is None:
         raise ValueError("the env has no registered id, so there are no bundled demonstrations for it: pass demonstrations=")
     trajectories = load(demonstrations, env_id, observation_space=observation_space, action_space=action_space)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import logging
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -18,6 +19,10 @@ import sb3_hgail
 # The env ids whose demonstrations ship in the repository's demos/ folder.
 BUNDLED_ENV_IDS = ("MountainToyCar-v1", "MountainToyCarContinuous-v1")
 DEMOS_ENV_VAR = "SB3_HGAIL_DEMOS"
+# The action spaces whose demonstrations the loader can check value by value.
+CHECKED_ACTION_SPACES = (spaces.Discrete, spaces.Box, spaces.MultiDiscrete, spaces.MultiBinary)
+
+logger = logging.getLogger(__name__)
 
 
 def bundled_demos_root() -> Path:
@@ -50,7 +55,8 @@ def load(
     Load demonstrations and check them against an env's spaces, so that bad data fails here and not inside training.
 
     Files saved with rewards (all bundled ones) give ``TrajectoryWithRew``; trajectories given in memory are
-    returned as they are.
+    returned as they are, but for ``Box`` actions outside the bounds: those are clipped to them, in a copy, with a
+    logged warning, as SB3 clips an agent's actions before the env sees them.
 
     :param source: ``None`` or an env id (the bundled demonstrations of that env), a folder saved with
         ``imitation.data.serialize.save``, or a sequence of imitation ``Trajectory`` objects
@@ -85,7 +91,32 @@ def load(
         raise ValueError(f"no trajectories in {where}")
     for index, trajectory in enumerate(trajectories):
         check_trajectory(trajectory, f"trajectory {index} of {where}", observation_space, action_space, expects)
+    if isinstance(action_space, spaces.Box):
+        trajectories = [clip_actions(t, f"trajectory {i} of {where}", action_space) for i, t in enumerate(trajectories)]
     return trajectories
+
+
+def clip_actions(trajectory: Trajectory, label: str, action_space: spaces.Box) -> Trajectory:
+    """
+    ``trajectory`` with its actions clipped to the bounds of ``action_space`` (a copy, if any lay outside them).
+
+    HierGAIL's discriminator compares expert actions with the agent's as the env received them, clipped by SB3;
+    an expert action beyond the bounds would tell the two apart by a value no agent can produce.
+    """
+    acts = np.asarray(trajectory.acts)
+    clipped = np.clip(acts, action_space.low, action_space.high).astype(acts.dtype)
+    outside = (clipped != acts).reshape(len(acts), -1).any(axis=1)
+    if not outside.any():
+        return trajectory
+    logger.warning(
+        "%s has %d of %d actions outside %s, by up to %.3g: clipped to the bounds",
+        label,
+        int(outside.sum()),
+        len(acts),
+        action_space,
+        float(np.abs(acts - clipped).max()),
+    )
+    return dataclasses.replace(trajectory, acts=clipped)
 
 
 def _is_env_id(source: str) -> bool:
@@ -197,15 +228,31 @@ def check_trajectory(
 
 
 def _check_actions(acts: np.ndarray, label: str, action_space: spaces.Space, expects: str) -> None:
+    """Shape and, for the integer spaces, dtype and range; ``Box`` bounds are clipped by :func:`load` instead."""
+    if not isinstance(action_space, CHECKED_ACTION_SPACES):
+        names = ", ".join(space.__name__ for space in CHECKED_ACTION_SPACES)
+        raise ValueError(f"cannot check actions against {action_space}: the loader knows {names} spaces")
     if acts.shape[1:] != action_space.shape:
         raise ValueError(f"{label} has actions of shape {acts.shape[1:]}, {expects} expects {action_space.shape}")
-    if isinstance(action_space, spaces.Discrete):
-        if not np.issubdtype(acts.dtype, np.integer):
-            raise ValueError(f"{label} has actions of dtype {acts.dtype}, {expects} expects integers (Discrete)")
-        low, high = int(action_space.start), int(action_space.start + action_space.n - 1)
-        outside = (acts < low) | (acts > high)
-        if outside.any():
-            step = int(np.argmax(outside))
-            raise ValueError(
-                f"{label} has action {int(acts[step])} at step {step}, {expects} expects integers in [{low}, {high}]"
-            )
+    if isinstance(action_space, spaces.Box):
+        return
+    kind = type(action_space).__name__
+    if not np.issubdtype(acts.dtype, np.integer):
+        raise ValueError(f"{label} has actions of dtype {acts.dtype}, {expects} expects integers ({kind})")
+    low, high = _integer_bounds(action_space)
+    outside = ((acts < low) | (acts > high)).reshape(len(acts), -1).any(axis=1)
+    if outside.any():
+        step = int(np.argmax(outside))
+        action = acts[step].tolist()
+        allowed = f"integers in [{low}, {high}]" if isinstance(action_space, spaces.Discrete) else str(action_space)
+        raise ValueError(f"{label} has action {action} at step {step}, {expects} expects {allowed}")
+
+
+def _integer_bounds(action_space: spaces.Space) -> tuple:
+    """The smallest and largest action of a Discrete, MultiDiscrete or MultiBinary space (per component)."""
+    if isinstance(action_space, spaces.MultiBinary):
+        return 0, 1
+    start = np.asarray(action_space.start)
+    n = action_space.n if isinstance(action_space, spaces.Discrete) else action_space.nvec
+    high = start + np.asarray(n) - 1
+    return (int(start), int(high)) if isinstance(action_space, spaces.Discrete) else (start, high)
