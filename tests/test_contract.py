@@ -28,7 +28,7 @@ from torch.distributions import Independent, Normal
 from sb3_hgail import HierGAIL, LatentSlotVecEnv
 from sb3_hgail.common.expert import expert_data
 from sb3_hgail.demos import load
-from sb3_hgail.hgail.networks import LOG_STD_MIN, marginal
+from sb3_hgail.hgail.networks import LOG_STD_MIN, Discriminator, Posterior, TaskTransitionModel, marginal
 
 TOY_CAR_STATES = spaces.Box(-1.2, 0.6, (1,), dtype=np.float32)
 
@@ -232,6 +232,20 @@ def test_load_reads_the_zip_once(tmp_path, toy_car_demos, monkeypatch):
     assert len(opened) == 1 and loaded.latent_dim == 1
 
 
+def test_optimisers_of_every_network_travel_in_the_zip(tmp_path, toy_car_demos):
+    model = tiny_model(demos=toy_car_demos).learn(128)
+    model.save(tmp_path / "model.zip")
+    loaded = HierGAIL.load(tmp_path / "model.zip", env=gym.make("MountainToyCar-v1"))
+    for name in ("policy", "transition", "posterior", "discriminator"):
+        saved, restored = getattr(model, name).optimizer.state_dict(), getattr(loaded, name).optimizer.state_dict()
+        assert saved["state"], f"{name}'s optimiser has taken steps"
+        assert saved["param_groups"] == restored["param_groups"], name
+        assert saved["state"].keys() == restored["state"].keys(), name
+        for key, value in saved["state"].items():
+            for field, tensor in value.items():
+                th.testing.assert_close(restored["state"][key][field], tensor, msg=f"{name} {key} {field}")
+
+
 # Demonstrations outside the spaces.
 
 
@@ -349,3 +363,115 @@ def test_kl_limit_is_per_dimension_so_four_dimensions_keep_a_sharp_transition_mo
     assert per_dimension.beta < 0.1 < as_total.beta
     assert bound["train/transition_kl"] < 0.8 * free["train/transition_kl"]
     assert bound["train/transition_nll"] > free["train/transition_nll"] + 1.0
+
+
+# The learned reward on fixed networks, against a hand computation.
+
+
+def set_linear(module: nn.Module, weight, bias) -> None:
+    (linear,) = [layer for layer in module.modules() if isinstance(layer, nn.Linear)]
+    with th.no_grad():
+        linear.weight.copy_(th.tensor(weight, dtype=th.float32))
+        linear.bias.copy_(th.tensor(bias, dtype=th.float32))
+
+
+def normal_log_pdf(x, mean, log_std):
+    return -0.5 * ((x - mean) / np.exp(log_std)) ** 2 - log_std - 0.5 * np.log(2 * np.pi)
+
+
+def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, mi_coef=0.5, max_importance_weight=2.0))
+    discrete = model.action_space
+    # No hidden layer: each network is one linear map of [s, one-hot(a)] or [c_{t-1}, s].
+    model.discriminator = Discriminator(1, discrete, [])
+    set_linear(model.discriminator, [[0.5, -1.0, 0.0, 2.0]], [0.1])  # logit = 0.5 s + (-1, 0, 2)[a] + 0.1
+    model.posterior = Posterior(1, discrete, 1, [])
+    set_linear(model.posterior, [[0.5, 0, 0, 0], [0, 0, 0, 0]], [0.1, -0.5])  # mean 0.5 s + 0.1, log-std -0.5
+    model.transition = TaskTransitionModel(1, 1, [])
+    set_linear(model.transition, [[0.8, 0], [0, 0]], [0.0, -1.0])  # mean 0.8 c_{t-1}, log-std -1
+    s = np.array([-0.5, 0.2, -1.0, 0.4])
+    a = np.array([0, 1, 2, 2])
+    c = np.array([0.3, -0.8, 1.5, 0.0])
+    c_previous = np.array([0.5, -1.0, -1.0, 0.2])
+    rollout = {
+        "states": th.tensor(s, dtype=th.float32).reshape(-1, 1),
+        "actions": th.tensor(a, dtype=th.float32).reshape(-1, 1),
+        "latents": th.tensor(c, dtype=th.float32).reshape(-1, 1),
+        "previous_latents": th.tensor(c_previous, dtype=th.float32).reshape(-1, 1),
+    }
+    logit = 0.5 * s + np.array([-1.0, 0.0, 2.0])[a] + 0.1
+    d = 1 / (1 + np.exp(-logit))
+    reward_d = np.log(d) - np.log(1 - d)
+    log_q = normal_log_pdf(c, 0.5 * s + 0.1, -0.5)
+    log_w = normal_log_pdf(c, 0.0, 0.0) - normal_log_pdf(c, 0.8 * c_previous, -1.0)
+    w = np.minimum(len(c) * np.exp(log_w) / np.exp(log_w).sum(), 2.0)
+    assert (w == 2.0).any() and (w < 1.0).any(), "the case covers a clipped weight and a small one"
+    expected = reward_d + 0.5 * w * log_q
+    np.testing.assert_allclose(model._learned_reward(rollout), expected, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(reward_d, logit, rtol=1e-6)
+
+
+# The update steps of HierGAIL itself, on fixed batches.
+
+
+def test_train_discriminator_separates_expert_pairs_from_the_agents(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, disc_lr=1e-2))
+    rng = np.random.default_rng(0)
+    # The agent never pushes, where the expert always does.
+    rollout = {
+        "states": th.as_tensor(rng.uniform(-1.2, 0.5, (256, 1)), dtype=th.float32),
+        "actions": th.ones(256, 1),
+    }
+    for _ in range(40):
+        model._train_discriminator(rollout)
+    logged = model.logger.name_to_value
+    assert logged["train/disc_acc_expert"] > 0.95 and logged["train/disc_acc_gen"] > 0.95
+    expert = model.discriminator(th.as_tensor(model.expert.observations), th.as_tensor(model.expert.actions))
+    agent = model.discriminator(rollout["states"], rollout["actions"])
+    assert (expert > 0).float().mean() > 0.95 and (agent < 0).float().mean() > 0.95
+
+
+def test_train_posterior_recovers_the_latent_that_chose_the_action(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, posterior_lr=1e-2))
+    latents = th.as_tensor(np.random.default_rng(0).choice([-1.0, 1.0], (256, 1)), dtype=th.float32)
+    rollout = {
+        "states": th.rand(256, 1) * 1.7 - 1.2,
+        "actions": (latents > 0).float() * 2,  # the sub-task sets the push
+        "latents": latents,
+    }
+    first = None
+    for _ in range(40):
+        model._train_posterior(rollout)
+        first = model.logger.name_to_value["train/posterior_loss"] if first is None else first
+    assert model.logger.name_to_value["train/posterior_loss"] < first - 1.0
+    recovered = model.posterior(rollout["states"], rollout["actions"]).mean
+    assert th.equal(th.sign(recovered), latents)
+
+
+def test_train_transition_fits_the_labelled_demonstrations(toy_car_demos):
+    model = bottleneck_run(toy_car_demos, 1, 100.0, rounds=120)
+    states, labels, previous = model._transition_inputs()
+    predicted = model.transition(previous, states).mean
+    inside = ~th.as_tensor(model.expert.episode_starts)
+    accuracy = (th.sign(predicted) == labels)[inside].float().mean()
+    assert accuracy > 0.95, f"T follows the sub-task on {accuracy:.2f} of the steps"
+    assert model.beta == 0.0
+
+
+def test_beta_rises_while_kl_exceeds_i_c_and_falls_to_zero_below_it(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, kl_limit=0.0, beta_lr=0.5))
+    model.posterior = ActionLabels()
+    betas = []
+    for _ in range(3):
+        before = model.beta
+        model._train_transition(None)
+        kl = model.logger.name_to_value["train/transition_kl"]
+        assert model.beta == pytest.approx(before + 0.5 * (kl - 0.0))
+        betas.append(model.beta)
+    assert 0 < betas[0] < betas[1] < betas[2]
+    model.kl_limit = 50.0  # far above any KL of T: the constraint is slack
+    for _ in range(3):
+        before = model.beta
+        model._train_transition(None)
+        assert model.beta == pytest.approx(max(0.0, before + 0.5 * (model.logger.name_to_value["train/transition_kl"] - 50)))
+    assert model.beta == 0.0
