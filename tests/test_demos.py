@@ -28,7 +28,7 @@ from sb3_hgail.demos.__main__ import main
 from sb3_hgail.demos.experts import sha256_file
 from sb3_hgail.demos.load import DEMOS_ENV_VAR
 from sb3_hgail.demos.manifest import write_manifest
-from sb3_hgail.envs import position_only
+from sb3_hgail.envs import FULL_STATE_TWINS, position_only
 
 th.set_num_threads(1)
 
@@ -183,7 +183,7 @@ def test_bundled_folder_can_be_moved_with_an_environment_variable(recording, tmp
         load("MountainToyCarContinuous-v1")
 
 
-@pytest.mark.parametrize("env_id", BUNDLED_ENV_IDS)
+@pytest.mark.parametrize("env_id", list(FULL_STATE_TWINS))  # Fetch's scripted demonstrations: tests/test_fetch.py
 def test_shipped_manifests_match_the_shipped_files(env_id):
     folder = bundled_demos_path(env_id)
     trajectories = load(env_id)

@@ -92,7 +92,7 @@ class RawObservations(VecEnvWrapper):
         return obs, rewards, dones, infos
 
 
-def test_hierGAIL_on_fetch_sees_states_normalised_by_the_demonstrations():
+def test_hierGAIL_on_fetch_sees_states_normalised_by_the_demonstrations(tmp_path):
     demos = load(FETCH)[:10]
     raw = RawObservations(make_vec_env(FETCH, n_envs=2, seed=0))
     model = HierGAIL(
@@ -125,6 +125,10 @@ def test_hierGAIL_on_fetch_sees_states_normalised_by_the_demonstrations():
     actions, latents = model.predict(obs, deterministic=True)
     expected, _ = model.policy.predict(np.concatenate([normalizer(obs), latents], axis=1), deterministic=True)
     np.testing.assert_allclose(actions, expected)
+    model.save(tmp_path / "fetch")
+    loaded = HierGAIL.load(tmp_path / "fetch")
+    np.testing.assert_allclose(loaded.state_normalizer.mean, normalizer.mean)
+    np.testing.assert_allclose(loaded.predict(obs, deterministic=True)[0], actions, atol=1e-6)
 
 
 def test_state_normalizer_floors_the_std_and_clips():
@@ -159,3 +163,43 @@ def test_sb3_expert_route_trains_with_her_checkpoints_resumes_and_acts_on_the_fl
     action, _ = expert.predict(flat)
     expected, _ = resumed.predict(goal_observation(flat), deterministic=True)
     np.testing.assert_allclose(action, expected)
+
+
+@pytest.fixture(scope="module")
+def tiny_fetch_model():
+    return HierGAIL(
+        "MlpPolicy",
+        FETCH,
+        demonstrations=load(FETCH)[:5],
+        latent_dim=4,
+        normalize_states=True,
+        pretrain_epochs=1,
+        pretrain_transition_steps=5,
+        policy_kwargs={"net_arch": [16]},
+        aux_net_arch=[16],
+        seed=0,
+    ).learn(0)
+
+
+def test_latent_plot_and_phase_scores_of_a_fetch_episode(tiny_fetch_model, tmp_path):
+    from sb3_hgail.benchmark import subtasks
+    from sb3_hgail.plot_latent import plot_latent
+
+    episode = plot_latent(tiny_fetch_model, FETCH, tmp_path / "latent.png")
+    assert episode["latent"].shape == (50, 4) and set(np.unique(episode["phase"])) <= set(range(len(PHASES)))
+    assert (tmp_path / "latent.png").stat().st_size > 10_000
+    scores = subtasks(tiny_fetch_model, FETCH, 2, seed=0)["subtasks"]
+    assert 0.0 <= scores["nmi"] <= 1.0 and 0.25 <= scores["cluster_accuracy"] <= 1.0
+
+
+def test_clip_renders_an_episode_offscreen_with_its_latent(tiny_fetch_model, tmp_path):
+    from PIL import Image
+
+    from sb3_hgail.clip import write_clip
+
+    episode = write_clip(tiny_fetch_model, FETCH, tmp_path / "clip.gif")
+    with Image.open(tmp_path / "clip.gif") as gif:
+        assert gif.n_frames == 50 and gif.size[0] > gif.size[1]
+        frame = np.asarray(gif.convert("RGB"))
+    assert frame.std() > 10, "a rendered scene, not a blank frame"
+    assert len(episode["frames"]) == 51 and episode["latents"].shape == (50, 4)

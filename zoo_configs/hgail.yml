@@ -78,8 +78,8 @@ FetchPickAndPlaceFlat-v1:
   normalize_states: true
   latent_dim: 4
   mi_coef: 0.1
-  # KL(T || r) sums over the 4 dimensions: 8 nats is the toy cars' 2 per dimension.
-  kl_limit: 8.0
+  # Per dimension, as for the toy cars: the bound on KL(T || r) over the 4 dimensions is 8 nats.
+  kl_limit: 2.0
   transition_steps: 5
   pretrain_epochs: 50
   pretrain_kl_coef: 0.1

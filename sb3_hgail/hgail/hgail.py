@@ -8,6 +8,8 @@ trains T on demonstrations labelled by Q, under an information bottleneck with d
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -16,16 +18,17 @@ from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import maybe_make_env
 from stable_baselines3.common.buffers import RolloutBuffer
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback, EventCallback
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
-from stable_baselines3.common.save_util import load_from_zip_file
-from stable_baselines3.common.type_aliases import GymEnv
-from stable_baselines3.common.utils import obs_as_tensor
+from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
+from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tensor
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, env_id_of, expert_data
 from sb3_hgail.common.normalize import StateNormalizer
+from sb3_hgail.common.validation import Range, check_hyperparameters, check_layer_sizes
 from sb3_hgail.hgail.losses import (
     discriminator_loss,
     discriminator_reward,
@@ -35,9 +38,34 @@ from sb3_hgail.hgail.losses import (
     update_beta,
 )
 from sb3_hgail.hgail.networks import Discriminator, Posterior, TaskTransitionModel, initial_latents, marginal
-from sb3_hgail.hgail.wrapper import TaskTransitionVecEnv
+from sb3_hgail.hgail.wrapper import LatentSlotVecEnv, TaskTransitionVecEnv
 
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
+
+POSITIVE, NON_NEGATIVE = Range(0, open_low=True), Range(0)
+AT_LEAST_ONE, COUNT = Range(1, integer=True), Range(0, integer=True)
+BATCH_SIZE = Range(1, integer=True, optional=True)
+# What each numeric argument of HierGAIL accepts; PPO checks its own.
+HYPERPARAMETER_RANGES = {
+    "latent_dim": AT_LEAST_ONE,
+    "mi_coef": NON_NEGATIVE,
+    "kl_limit": NON_NEGATIVE,  # finite: an infinite I_c turns the Lagrangian into 0 * inf = NaN
+    "beta_init": NON_NEGATIVE,
+    "beta_lr": NON_NEGATIVE,
+    "max_importance_weight": POSITIVE,  # a clip at 0 would zero the MI reward, below 0 flip it
+    "disc_lr": POSITIVE,
+    "posterior_lr": POSITIVE,
+    "transition_lr": POSITIVE,
+    "disc_epochs": AT_LEAST_ONE,
+    "posterior_epochs": AT_LEAST_ONE,
+    "transition_steps": AT_LEAST_ONE,
+    "transition_batch_size": BATCH_SIZE,
+    "aux_batch_size": AT_LEAST_ONE,
+    "pretrain_epochs": COUNT,
+    "pretrain_transition_steps": COUNT,
+    "pretrain_transition_batch_size": BATCH_SIZE,
+    "pretrain_kl_coef": NON_NEGATIVE,
+}
 
 
 class HierGAIL(PPO):
@@ -56,7 +84,8 @@ class HierGAIL(PPO):
     :param latent_dim: size of the sub-task latent c_t (the paper: 1 for the toy cars, 4 for Fetch)
     :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper) or ``"normal"``
     :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward
-    :param kl_limit: I_c of eq. (6), the bound on E[KL(T || r)] (the information bottleneck)
+    :param kl_limit: I_c of eq. (6) per latent dimension: the bound on E[KL(T || r)] (the information bottleneck)
+        is ``kl_limit * latent_dim``, since the KL of a diagonal Gaussian sums over dimensions
     :param beta_init: initial value of the dual variable beta
     :param beta_lr: alpha_beta of eq. (7), the dual variable's step size
     :param max_importance_weight: clip of the self-normalised importance weights w_t of eq. (3)
@@ -112,8 +141,10 @@ class HierGAIL(PPO):
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
-        if not isinstance(latent_dim, int | np.integer) or latent_dim < 1:
-            raise ValueError(f"latent_dim must be an integer >= 1, got {latent_dim!r}")
+        # All arguments are in locals() here, before anything else is defined.
+        check_hyperparameters(locals(), HYPERPARAMETER_RANGES)
+        if aux_net_arch is not None:
+            check_layer_sizes("aux_net_arch", aux_net_arch)
         self.latent_dim = int(latent_dim)
         self.initial_latent = initial_latent
         env_id = env_id_of(env)
@@ -205,9 +236,10 @@ class HierGAIL(PPO):
         )
         self.logger.record("pretrain/cvae_loss_first", losses[0])
         self.logger.record("pretrain/cvae_loss_last", losses[-1])
-        # In rounds of transition_steps, each with its dual step on beta, as in training.
-        for _ in range(max(1, self.pretrain_transition_steps // self.transition_steps)):
-            self._train_transition(self.pretrain_transition_batch_size)
+        # In rounds of transition_steps, each with its dual step on beta, as in training; the last may be shorter.
+        for done in range(0, self.pretrain_transition_steps, self.transition_steps):
+            steps = min(self.transition_steps, self.pretrain_transition_steps - done)
+            self._train_transition(self.pretrain_transition_batch_size, steps)
         self.pretrained = True
 
     def learn(
@@ -337,23 +369,33 @@ class HierGAIL(PPO):
         previous[starts] = th.as_tensor(fresh, device=self.device)
         return states, labels, previous
 
-    def _train_transition(self, batch_size: int | None) -> None:
+    @property
+    def information_limit(self) -> float:
+        """
+        I_c, the bound on E[KL(T || r)]: ``kl_limit`` per latent dimension. The KL of a diagonal Gaussian sums over
+        dimensions, and at the std floor each costs at least 1.5 nats, so one total would bind harder as d grows.
+        """
+        return self.kl_limit * self.latent_dim
+
+    def _train_transition(self, batch_size: int | None, steps: int | None = None) -> None:
+        """``steps`` (default ``transition_steps``) gradient steps on T's Lagrangian, then one dual step on beta."""
         states, labels, previous = self._transition_inputs()
         r = marginal(self.latent_dim, self.device)
-        for _ in range(self.transition_steps):
+        i_c = self.information_limit
+        for _ in range(self.transition_steps if steps is None else steps):
             batch = slice(None)
             if batch_size is not None:
                 batch = th.randint(len(states), (min(batch_size, len(states)),), device=self.device)
             dist = self.transition(previous[batch], states[batch])
-            stats = transition_loss(dist, labels[batch], r, self.beta, self.kl_limit)
+            stats = transition_loss(dist, labels[batch], r, self.beta, i_c)
             self.transition.optimizer.zero_grad()
             stats.loss.backward()
             self.transition.optimizer.step()
-        self.beta = update_beta(self.beta, stats.kl.item(), self.kl_limit, self.beta_lr)
+        self.beta = update_beta(self.beta, stats.kl.item(), i_c, self.beta_lr)
         self.logger.record("train/transition_nll", stats.nll.item())
         self.logger.record("train/transition_kl", stats.kl.item())
         self.logger.record("train/beta", self.beta)
-        self.logger.record("train/I_c", self.kl_limit)
+        self.logger.record("train/I_c", i_c)
 
     # Acting: the latent is the recurrent state, carried across calls as in sb3-contrib's RecurrentPPO.
 
@@ -367,32 +409,79 @@ class HierGAIL(PPO):
         """
         Act on env observations s_t and return ``(actions, latents)``; pass the latents back as ``state``.
 
-        Observations that already carry a latent (from ``model.get_env()``) are acted on as they are.
+        The latent is the recurrent state: each call draws c_t ~ T(. | c_{t-1}, s_t) (T's mean when deterministic)
+        and acts with pi(a_t | s_t, c_t). ``observation`` is always what the env itself returns, without a latent.
+        The observations of ``model.get_env()`` are not: its wrapper has drawn c_t and appended it already, so act
+        on those with ``model.policy.predict(observation)``.
+
+        :param observation: s_t, of shape ``(state_dim,)`` or ``(n_envs, state_dim)``
+        :param state: c_{t-1} of each env as the last call returned it, of shape ``(n_envs, latent_dim)`` (or
+            ``(latent_dim,)`` with a single observation); ``None`` draws a fresh c_{-1} for each
+        :param episode_start: ``(n_envs,)`` flags of the envs whose episode begins with this observation; they
+            start from a fresh c_{-1} whatever ``state`` says
+        :param deterministic: act with T's mean latent (from c_{-1} = 0) and the policy's mode
+        :return: the actions and the latents c_t, the ``state`` to pass to the next call
+        :raises ValueError: if an argument does not fit the env's states or the batch, or holds NaN
         """
-        observation = np.asarray(observation, dtype=np.float32)
-        full_dim, state_dim = self.observation_space.shape[0], self.state_space.shape[0]
-        if observation.shape[-1] == full_dim:
-            actions, _ = self.policy.predict(observation, deterministic=deterministic)
-            return actions, observation[..., -self.latent_dim :]
-        if observation.shape[-1] != state_dim:
-            raise ValueError(f"observation of shape {observation.shape} does not match the env's ({state_dim},)")
-        single = observation.ndim == 1
-        states = observation.reshape(-1, state_dim)
+        states, single = self._env_states(observation)
         if self.state_normalizer is not None:
             states = self.state_normalizer(states)
         n = len(states)
-        if state is None:
-            previous = initial_latents(n, self.latent_dim, self.initial_latent, self.latent_rng, deterministic)
-        else:
-            previous = np.array(state, dtype=np.float32).reshape(n, self.latent_dim)
+        previous = self._previous_latents(state, n, single, deterministic)
         if episode_start is not None:
-            starts = np.asarray(episode_start, dtype=bool).reshape(n)
+            starts = _episode_starts(episode_start, n, single)
             previous[starts] = initial_latents(
                 int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng, deterministic
             )
         latents = self.transition.next_latents(previous, states, deterministic, self.latent_rng)
         actions, _ = self.policy.predict(np.concatenate([states, latents], axis=1), deterministic=deterministic)
         return (actions[0], latents[0]) if single else (actions, latents)
+
+    def _env_states(self, observation: Any) -> tuple[np.ndarray, bool]:
+        """``observation`` as a batch of env states, and whether it was a single one."""
+        state_dim = self.state_space.shape[0]
+        expected = f"({state_dim},) or (n_envs, {state_dim})"
+        try:
+            observation = np.asarray(observation, dtype=np.float32)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"observation must be an array of shape {expected}, got {observation!r}") from error
+        if observation.ndim == 0:
+            raise ValueError(f"observation is a scalar, {observation}; expected an array of shape {expected}")
+        if observation.size == 0:
+            raise ValueError(f"observation of shape {observation.shape} is empty; expected shape {expected}")
+        if observation.ndim > 2 or observation.shape[-1] != state_dim:
+            hint = ""
+            if observation.ndim <= 2 and observation.shape[-1] == state_dim + self.latent_dim:
+                hint = (
+                    " (without the latent: observations of model.get_env() carry c_t already, "
+                    "and model.policy.predict acts on them)"
+                )
+            raise ValueError(f"observation of shape {observation.shape} does not fit the env's, {expected}{hint}")
+        if not np.isfinite(observation).all():
+            raise ValueError("observation holds NaN or infinite values")
+        return observation.reshape(-1, state_dim), observation.ndim == 1
+
+    def _previous_latents(self, state: Any, n: int, single: bool, deterministic: bool) -> np.ndarray:
+        """c_{t-1} for a batch of ``n``: ``state`` checked against it, or fresh latents if ``state`` is None."""
+        if state is None:
+            return initial_latents(n, self.latent_dim, self.initial_latent, self.latent_rng, deterministic)
+        previous = np.array(state, dtype=np.float32)  # a copy: the episode starts are written into it
+        accepted = [(n, self.latent_dim), *([(self.latent_dim,)] if single else [])]
+        if previous.shape not in accepted:
+            raise ValueError(
+                f"state of shape {previous.shape} does not fit {n} observation(s): expected "
+                f"{' or '.join(map(str, accepted))}, the latents that predict returned"
+            )
+        if not np.isfinite(previous).all():
+            raise ValueError("state holds NaN or infinite latents")
+        return previous.reshape(n, self.latent_dim)
+
+    # Callbacks: an EvalCallback's env lines up with the training env's wrappers.
+
+    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
+        for eval_callback in _eval_callbacks(callback):
+            eval_callback.eval_env = _eval_env_slot(eval_callback.eval_env)
+        return super()._init_callback(callback, progress_bar)
 
     # Save and load: the networks, their optimisers, beta and the demonstrations travel in the zip.
 
@@ -405,9 +494,103 @@ class HierGAIL(PPO):
 
     @classmethod
     def load(
-        cls: type[SelfHierGAIL], path, env: GymEnv | None = None, device: th.device | str = "auto", **kwargs
+        cls: type[SelfHierGAIL],
+        path,
+        env: GymEnv | None = None,
+        device: th.device | str = "auto",
+        custom_objects: dict[str, Any] | None = None,
+        print_system_info: bool = False,
+        force_reset: bool = True,
+        **kwargs,
     ) -> SelfHierGAIL:
-        if env is not None and not isinstance(env, TaskTransitionVecEnv):
-            data, _, _ = load_from_zip_file(path, device=device, custom_objects=kwargs.get("custom_objects"))
-            env = cls.wrap_latent_env(env, data["latent_dim"], data["initial_latent"], data.get("verbose", 0))
-        return super().load(path, env=env, device=device, **kwargs)
+        """
+        Load a model saved by :meth:`save`, as SB3's ``load`` does, reading the zip once.
+
+        ``env`` may be a plain env: it is wrapped in :class:`TaskTransitionVecEnv` with the saved ``latent_dim``.
+
+        :raises ValueError: if the file is not a HierGAIL model (another algorithm's zip, or a truncated file)
+        """
+        data, params, pytorch_variables = _read_model_zip(path, device, custom_objects, print_system_info)
+        data.setdefault("policy_kwargs", {}).pop("device", None)
+        if "policy_kwargs" in kwargs and kwargs["policy_kwargs"] != data["policy_kwargs"]:
+            raise ValueError(f"policy_kwargs {kwargs['policy_kwargs']} differ from the saved {data['policy_kwargs']}")
+        if env is not None:
+            if not isinstance(env, TaskTransitionVecEnv):
+                env = cls.wrap_latent_env(env, data["latent_dim"], data["initial_latent"], data.get("verbose", 0))
+            check_for_correct_spaces(env, data["observation_space"], data["action_space"])
+            if force_reset:
+                data["_last_obs"] = None  # reset before training, as SB3 does
+            data["n_envs"] = env.num_envs
+        model = cls(policy=data["policy_class"], env=env, device=device, _init_setup_model=False)
+        model.__dict__.update(data)
+        model.__dict__.update(kwargs)
+        model._setup_model()
+        model.set_parameters(params, exact_match=True, device=device)
+        for name, value in (pytorch_variables or {}).items():
+            if value is not None:
+                recursive_setattr(model, f"{name}.data", value.data)
+        if model.use_sde:
+            model.policy.reset_noise()
+        return model
+
+
+def _episode_starts(episode_start: Any, n: int, single: bool) -> np.ndarray:
+    """``episode_start`` checked against a batch of ``n`` observations, as booleans."""
+    starts = np.asarray(episode_start)
+    accepted = [(n,), *([()] if single else [])]
+    if starts.shape not in accepted:
+        raise ValueError(f"episode_start of shape {starts.shape} does not fit {n} observation(s): expected {(n,)}")
+    return starts.astype(bool).reshape(n)
+
+
+def _eval_callbacks(callback: MaybeCallback) -> Iterator[EvalCallback]:
+    """The EvalCallbacks among ``callback``, a callback, a list of them, or a CallbackList, and their children."""
+    if isinstance(callback, list | tuple | CallbackList):
+        for child in callback.callbacks if isinstance(callback, CallbackList) else callback:
+            yield from _eval_callbacks(child)
+        return
+    if isinstance(callback, EvalCallback):
+        yield callback
+    if isinstance(callback, EventCallback) and callback.callback is not None:
+        yield from _eval_callbacks(callback.callback)
+
+
+def _eval_env_slot(eval_env: VecEnv) -> VecEnv:
+    """
+    ``eval_env`` under a :class:`LatentSlotVecEnv`, in the place of the training env's latent wrapper, so that SB3's
+    ``sync_envs_normalization`` finds each ``VecNormalize`` at the same depth in both, and its type check passes.
+    """
+    if isinstance(eval_env, TaskTransitionVecEnv):
+        raise ValueError(
+            "EvalCallback's eval env is wrapped in TaskTransitionVecEnv, so its observations carry a latent; "
+            "pass the plain env (under VecNormalize if the training env is): HierGAIL.predict draws the latent itself"
+        )
+    return eval_env if isinstance(eval_env, LatentSlotVecEnv) else LatentSlotVecEnv(eval_env)
+
+
+def _read_model_zip(path, device, custom_objects, print_system_info) -> tuple[dict, dict, dict | None]:
+    """What SB3's ``save`` wrote, checked to be a HierGAIL model; a ValueError says what the file is otherwise."""
+    name = str(path) if isinstance(path, str | Path) else "the given file"
+    try:
+        data, params, pytorch_variables = load_from_zip_file(
+            path, device=device, custom_objects=custom_objects, print_system_info=print_system_info
+        )
+    except FileNotFoundError:
+        raise
+    except Exception as error:
+        raise ValueError(
+            f"{name} is not a HierGAIL model: it cannot be read as a Stable-Baselines3 zip "
+            f"(truncated or not written by save()): {type(error).__name__}: {error}"
+        ) from error
+    if data is None or not params:
+        missing = "its data" if data is None else "its network parameters"
+        raise ValueError(f"{name} is not a HierGAIL model: the zip lacks {missing} (truncated, or not written by save())")
+    lacking = [key for key in ("latent_dim", "initial_latent") if key not in data]
+    lacking += [key for key in ("transition", "posterior", "discriminator") if key not in params]
+    if lacking:
+        raise ValueError(
+            f"{name} is not a HierGAIL model: it is a Stable-Baselines3 zip with policy "
+            f"{getattr(data.get('policy_class'), '__name__', '?')} but without HierGAIL's {', '.join(lacking)}. "
+            f"Another algorithm saved it; load it with that algorithm, e.g. PPO.load"
+        )
+    return data, params, pytorch_variables

@@ -1,0 +1,477 @@
+"""
+The SB3 contract and the inputs HierGAIL refuses (predict, EvalCallback with VecNormalize, hyperparameters, load,
+demonstrations outside the spaces), and the algorithm's own update steps checked against hand-worked values.
+"""
+
+import logging
+import math
+import re
+import warnings
+import zipfile
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+from gymnasium import spaces
+from imitation.data.types import Trajectory
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import EvalCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.logger import Logger
+from stable_baselines3.common.vec_env import VecNormalize, sync_envs_normalization
+from test_hgail import tiny_model
+from torch import nn
+from torch.distributions import Independent, Normal
+
+from sb3_hgail import HierGAIL, LatentSlotVecEnv
+from sb3_hgail.common.expert import expert_data
+from sb3_hgail.demos import load
+from sb3_hgail.hgail.networks import LOG_STD_MIN, Discriminator, Posterior, TaskTransitionModel, marginal
+
+TOY_CAR_STATES = spaces.Box(-1.2, 0.6, (1,), dtype=np.float32)
+
+
+def quiet(model: HierGAIL) -> HierGAIL:
+    """A logger that keeps what is recorded in memory, so that the update steps can run outside learn()."""
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    return model
+
+
+# predict: env observations s_t only, with the latent carried as the recurrent state.
+
+
+@pytest.mark.parametrize(
+    "observation, message",
+    [
+        (np.float32(-0.5), "a scalar"),
+        (np.zeros((0, 1), dtype=np.float32), "empty"),
+        (np.array([np.nan], dtype=np.float32), "NaN or infinite"),
+        (np.array([[-0.5], [np.inf]], dtype=np.float32), "NaN or infinite"),
+        (np.zeros((2, 1, 1), dtype=np.float32), r"shape \(2, 1, 1\)"),
+        (np.zeros((2, 3), dtype=np.float32), r"shape \(2, 3\)"),
+    ],
+)
+def test_predict_refuses_observations_it_cannot_read(toy_car_demos, observation, message):
+    model = tiny_model(demos=toy_car_demos)
+    with pytest.raises(ValueError, match=f"^observation .*{message}"):
+        model.predict(observation)
+
+
+def test_predict_takes_env_observations_and_the_latent_env_goes_through_the_policy(toy_car_demos):
+    """An observation of model.get_env() carries c_t already: predict refuses it and names the path that acts on it."""
+    model = tiny_model(demos=toy_car_demos)
+    env = model.get_env()
+    obs = env.reset()
+    assert obs.shape == (1, 2)
+    with pytest.raises(ValueError, match=r"model\.get_env\(\).*model\.policy\.predict"):
+        model.predict(obs)
+    actions, _ = model.policy.predict(obs, deterministic=True)
+    expected = model.policy.predict(obs.copy(), deterministic=True)[0]
+    np.testing.assert_array_equal(actions, expected)
+    env.step(actions)
+
+
+def test_full_state_observations_are_refused_by_a_position_only_model(toy_car_demos):
+    """(x, v) has the size of (x, c): it must not be read as a position with its latent."""
+    model = tiny_model(demos=toy_car_demos)
+    with pytest.raises(ValueError, match=r"shape \(1, 2\)"):
+        evaluate_policy(model, gym.make("MountainToyCarFullState-v1"), n_eval_episodes=1)
+
+
+def test_predict_checks_state_and_episode_start_against_the_batch(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos)
+    obs = np.full((3, 1), -0.5, dtype=np.float32)
+    with pytest.raises(ValueError, match=r"^state of shape \(2, 1\) .*\(3, 1\)"):
+        model.predict(obs, state=np.zeros((2, 1), dtype=np.float32))
+    with pytest.raises(ValueError, match=r"^state of shape \(3,\)"):
+        model.predict(obs, state=np.zeros(3, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"^state .*NaN"):
+        model.predict(obs, state=np.full((3, 1), np.nan, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"^episode_start of shape \(2,\) .*\(3,\)"):
+        model.predict(obs, episode_start=np.array([True, False]))
+    # A single observation takes a single latent and one flag, as plot_latent and rl-zoo's enjoy pass them.
+    action, latent = model.predict(obs[0], state=np.zeros(1, dtype=np.float32), episode_start=np.ones(1, dtype=bool))
+    assert np.ndim(action) == 0 and latent.shape == (1,)
+    with pytest.raises(ValueError, match=r"^state of shape \(2,\)"):
+        model.predict(obs[0], state=np.zeros(2, dtype=np.float32))
+
+
+# EvalCallback on a VecNormalize eval env, from Python.
+
+
+def test_eval_callback_with_vec_normalize_through_the_python_api(toy_car_continuous_demos):
+    env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=0), norm_reward=False)
+    eval_env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=1), training=False, norm_reward=False)
+    model = tiny_model(env, toy_car_continuous_demos, pretrain_epochs=1, pretrain_transition_steps=1)
+    callback = EvalCallback(eval_env, eval_freq=64, n_eval_episodes=1, warn=False)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model.learn(64, callback=callback)
+    assert not [w for w in caught if "not of the same type" in str(w.message)], [str(w.message) for w in caught]
+    assert np.isfinite(callback.last_mean_reward), "the evaluation ran"
+    # The eval env got the training statistics, and is the user's env still, behind the slot.
+    np.testing.assert_array_equal(eval_env.obs_rms.mean, env.obs_rms.mean)
+    assert isinstance(callback.eval_env, LatentSlotVecEnv) and callback.eval_env.venv is eval_env
+
+
+def test_latent_slot_lines_a_users_eval_env_up_with_the_training_env(toy_car_continuous_demos):
+    env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=0))
+    model = tiny_model(env, toy_car_continuous_demos)
+    model.get_env().reset()
+    eval_env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=1), training=False)
+    sync_envs_normalization(model.get_env(), LatentSlotVecEnv(eval_env))
+    np.testing.assert_array_equal(eval_env.obs_rms.mean, env.obs_rms.mean)
+
+
+def test_eval_callback_on_a_latent_env_is_refused(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos)
+    eval_env = HierGAIL.wrap_latent_env("MountainToyCar-v1", 1, "uniform")
+    with pytest.raises(ValueError, match=r"EvalCallback's eval env .*TaskTransitionVecEnv"):
+        model.learn(64, callback=EvalCallback(eval_env, eval_freq=64, n_eval_episodes=1))
+
+
+# Hyperparameters, checked at construction.
+
+
+BAD_HYPERPARAMETERS = [
+    ("latent_dim", True, "an integer >= 1"),
+    ("latent_dim", 1.5, "an integer >= 1"),
+    ("mi_coef", math.nan, "a finite number >= 0"),
+    ("mi_coef", math.inf, "a finite number >= 0"),
+    ("mi_coef", -0.1, "a finite number >= 0"),
+    ("kl_limit", -1.0, "a finite number >= 0"),
+    ("kl_limit", math.nan, "a finite number >= 0"),
+    ("kl_limit", math.inf, "a finite number >= 0"),
+    ("beta_init", -0.5, "a finite number >= 0"),
+    ("beta_lr", -0.01, "a finite number >= 0"),
+    ("max_importance_weight", 0.0, "a finite number > 0"),
+    ("max_importance_weight", -2.0, "a finite number > 0"),
+    ("disc_lr", 0.0, "a finite number > 0"),
+    ("posterior_lr", -1e-3, "a finite number > 0"),
+    ("transition_lr", math.nan, "a finite number > 0"),
+    ("disc_epochs", 0, "an integer >= 1"),
+    ("posterior_epochs", 0, "an integer >= 1"),
+    ("transition_steps", 0, "an integer >= 1"),
+    ("transition_steps", 2.0, "an integer >= 1"),
+    ("transition_batch_size", 0, "None or an integer >= 1"),
+    ("aux_batch_size", 0, "an integer >= 1"),
+    ("aux_batch_size", "32", "an integer >= 1"),
+    ("aux_net_arch", [0], "a list of integers >= 1"),
+    ("aux_net_arch", [16, -4], "a list of integers >= 1"),
+    ("aux_net_arch", 16, "a list of integers >= 1"),
+    ("pretrain_epochs", -1, "an integer >= 0"),
+    ("pretrain_transition_steps", -1, "an integer >= 0"),
+    ("pretrain_transition_batch_size", 0, "None or an integer >= 1"),
+    ("pretrain_kl_coef", -0.1, "a finite number >= 0"),
+]
+
+
+@pytest.mark.parametrize("name, value, accepted", BAD_HYPERPARAMETERS)
+def test_bad_hyperparameters_are_refused_at_construction(toy_car_demos, name, value, accepted):
+    with pytest.raises(ValueError, match=f"^{name} must be {re.escape(accepted)}, got {re.escape(repr(value))}$"):
+        tiny_model(demos=toy_car_demos, **{name: value})
+
+
+def test_edge_hyperparameters_are_accepted(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos, kl_limit=0.0, mi_coef=0.0, beta_lr=0.0, pretrain_epochs=0, aux_net_arch=[])
+    assert model.kl_limit == 0.0 and model.aux_net_arch == []
+    assert tiny_model(demos=toy_car_demos, latent_dim=np.int64(2), transition_steps=np.int64(3)).latent_dim == 2
+
+
+@pytest.mark.parametrize("steps, expected", [(0, 0), (3, 3), (4, 4)])
+def test_pretrain_takes_exactly_pretrain_transition_steps_on_t(toy_car_demos, steps, expected):
+    model = tiny_model(demos=toy_car_demos, pretrain_epochs=1, pretrain_transition_steps=steps, transition_steps=2)
+    before = [p.detach().clone() for p in model.transition.parameters()]
+    model.learn(0)
+    state = model.transition.optimizer.state_dict()["state"]
+    assert (int(state[0]["step"]) if state else 0) == expected
+    unchanged = all(th.equal(a, b) for a, b in zip(before, model.transition.parameters(), strict=True))
+    assert unchanged == (expected == 0)
+
+
+# Loading a file that is not a HierGAIL model.
+
+
+def count_zip_opens(monkeypatch) -> list[int]:
+    opened = []
+    original = zipfile.ZipFile.__init__
+
+    def counting_init(self, *args, **kwargs):
+        opened.append(1)
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(zipfile.ZipFile, "__init__", counting_init)
+    return opened
+
+
+@pytest.mark.parametrize("with_env", [False, True])
+def test_load_says_a_ppo_zip_is_not_a_hierGAIL_model(tmp_path, with_env):
+    PPO("MlpPolicy", "MountainToyCar-v1", n_steps=16, batch_size=16).save(tmp_path / "ppo.zip")
+    env = gym.make("MountainToyCar-v1") if with_env else None
+    with pytest.raises(ValueError, match=r"ppo\.zip is not a HierGAIL model: .*latent_dim.*PPO\.load"):
+        HierGAIL.load(tmp_path / "ppo.zip", env=env)
+
+
+@pytest.mark.parametrize("with_env", [False, True])
+def test_load_says_a_truncated_zip_is_not_a_hierGAIL_model(tmp_path, toy_car_demos, with_env):
+    tiny_model(demos=toy_car_demos).save(tmp_path / "model.zip")
+    saved = (tmp_path / "model.zip").read_bytes()
+    for cut, name in ((len(saved) // 2, "half.zip"), (len(saved) - 100, "tail.zip"), (10, "head.zip")):
+        (tmp_path / name).write_bytes(saved[:cut])
+        env = gym.make("MountainToyCar-v1") if with_env else None
+        with pytest.raises(ValueError, match=rf"{name} is not a HierGAIL model: "):
+            HierGAIL.load(tmp_path / name, env=env)
+
+
+def test_load_reads_the_zip_once(tmp_path, toy_car_demos, monkeypatch):
+    tiny_model(demos=toy_car_demos).save(tmp_path / "model.zip")
+    opened = count_zip_opens(monkeypatch)
+    loaded = HierGAIL.load(tmp_path / "model.zip", env=gym.make("MountainToyCar-v1"))
+    assert len(opened) == 1 and loaded.latent_dim == 1
+
+
+def test_optimisers_of_every_network_travel_in_the_zip(tmp_path, toy_car_demos):
+    model = tiny_model(demos=toy_car_demos).learn(128)
+    model.save(tmp_path / "model.zip")
+    loaded = HierGAIL.load(tmp_path / "model.zip", env=gym.make("MountainToyCar-v1"))
+    for name in ("policy", "transition", "posterior", "discriminator"):
+        saved, restored = getattr(model, name).optimizer.state_dict(), getattr(loaded, name).optimizer.state_dict()
+        assert saved["state"], f"{name}'s optimiser has taken steps"
+        assert saved["param_groups"] == restored["param_groups"], name
+        assert saved["state"].keys() == restored["state"].keys(), name
+        for key, value in saved["state"].items():
+            for field, tensor in value.items():
+                th.testing.assert_close(restored["state"][key][field], tensor, msg=f"{name} {key} {field}")
+
+
+# Demonstrations outside the spaces.
+
+
+def continuous_trajectory(actions) -> Trajectory:
+    actions = np.asarray(actions, dtype=np.float32).reshape(-1, 1)
+    obs = np.full((len(actions) + 1, 1), -0.5, dtype=np.float32)
+    return Trajectory(obs=obs, acts=actions, infos=None, terminal=True)
+
+
+def test_out_of_bound_box_actions_are_clipped_with_a_warning(caplog):
+    trajectory = continuous_trajectory([0.5, 1.5, -3.0, 1.0])
+    with caplog.at_level(logging.WARNING, logger="sb3_hgail"):
+        (clipped,) = load([trajectory], "MountainToyCarContinuous-v1")
+    np.testing.assert_array_equal(clipped.acts[:, 0], [0.5, 1.0, -1.0, 1.0])
+    message = caplog.text
+    assert "trajectory 0 of the given list" in message and "2 of 4 actions" in message and "clipped" in message
+    np.testing.assert_array_equal(trajectory.acts[:, 0], [0.5, 1.5, -3.0, 1.0], err_msg="the caller's arrays stay as given")
+    box = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+    with caplog.at_level(logging.WARNING, logger="sb3_hgail"):
+        expert = expert_data([trajectory], None, TOY_CAR_STATES, box)
+    assert expert.actions.min() == -1.0 and expert.actions.max() == 1.0
+
+
+def test_actions_inside_the_bounds_give_no_warning(caplog):
+    with caplog.at_level(logging.WARNING, logger="sb3_hgail"):
+        (kept,) = load([continuous_trajectory([0.5, 1.0, -1.0])], "MountainToyCarContinuous-v1")
+    assert not caplog.records and kept.acts.max() == 1.0
+
+
+def integer_trajectory(actions) -> Trajectory:
+    actions = np.asarray(actions, dtype=np.int64)
+    return Trajectory(obs=np.zeros((len(actions) + 1, 1), dtype=np.float32), acts=actions, infos=None, terminal=True)
+
+
+def test_multi_discrete_and_multi_binary_demonstrations_are_checked_by_the_loader():
+    multi = spaces.MultiDiscrete([3, 2])
+    (kept,) = load([integer_trajectory([[2, 1], [0, 0]])], observation_space=TOY_CAR_STATES, action_space=multi)
+    assert kept.acts.shape == (2, 2)
+    with pytest.raises(ValueError, match=r"action \[0, 2\] at step 1, the given space expects .*MultiDiscrete"):
+        load([integer_trajectory([[2, 1], [0, 2]])], observation_space=TOY_CAR_STATES, action_space=multi)
+    with pytest.raises(ValueError, match=r"action \[1, 3\] at step 0.*MultiBinary"):
+        load([integer_trajectory([[1, 3]])], observation_space=TOY_CAR_STATES, action_space=spaces.MultiBinary(2))
+    with pytest.raises(ValueError, match="cannot check actions against Tuple"):
+        tuple_space = spaces.Tuple([spaces.Discrete(2)])
+        load([integer_trajectory([0])], observation_space=TOY_CAR_STATES, action_space=tuple_space)
+
+
+@pytest.mark.parametrize("action_space", [spaces.MultiDiscrete([3, 2]), spaces.MultiBinary(2), spaces.Discrete(3, start=1)])
+def test_hierGAIL_refuses_action_spaces_it_cannot_encode(action_space):
+    demos = [integer_trajectory([[1, 1], [0, 1]] if action_space.shape else [1, 2])]
+    with pytest.raises(ValueError, match=f"HierGAIL takes Discrete .* or Box actions, got {re.escape(str(action_space))}"):
+        expert_data(demos, None, TOY_CAR_STATES, action_space)
+
+
+def test_hierGAIL_refuses_a_multi_discrete_env_at_construction():
+    class TwoKnobs(gym.Env):
+        observation_space = TOY_CAR_STATES
+        action_space = spaces.MultiDiscrete([3, 3])
+
+        def reset(self, seed=None, options=None):
+            return np.zeros(1, dtype=np.float32), {}
+
+        def step(self, action):
+            return np.zeros(1, dtype=np.float32), 0.0, True, False, {}
+
+    demos = [integer_trajectory([[1, 1], [0, 2]])]
+    with pytest.raises(ValueError, match=r"MultiDiscrete\(\[3 3\]\)"):
+        HierGAIL("MlpPolicy", TwoKnobs(), demonstrations=demos, n_steps=16, batch_size=16)
+
+
+# The information bottleneck: kl_limit is per latent dimension.
+
+
+def test_a_sharp_transition_model_costs_about_one_and_a_half_nats_per_dimension():
+    """KL(N(mu, sigma) || N(0, 1)) = (sigma^2 + mu^2 - 1)/2 - log sigma, at least 1.51 nats at the std floor."""
+    sigma = math.exp(LOG_STD_MIN)
+    floor = 0.5 * (sigma**2 - 1) - math.log(sigma)
+    assert floor == pytest.approx(1.509, abs=1e-3)
+    for latent_dim in (1, 4):
+        sharp = Independent(Normal(th.zeros(latent_dim), th.full((latent_dim,), sigma)), 1)
+        kl = th.distributions.kl_divergence(sharp, marginal(latent_dim)).item()
+        assert kl == pytest.approx(latent_dim * floor, rel=1e-5)
+
+
+class ActionLabels(nn.Module):
+    """A posterior that labels each demonstration step with its sub-task, +1 for a push right and -1 otherwise."""
+
+    def __init__(self, latent_dim: int = 1):
+        super().__init__()
+        self.latent_dim = latent_dim
+
+    def forward(self, states, actions):
+        mean = (actions.reshape(-1, 1) == 2).float().repeat(1, self.latent_dim) * 2 - 1
+        return Independent(Normal(mean, th.ones_like(mean)), 1)
+
+
+def bottleneck_run(toy_car_demos, latent_dim: int, kl_limit: float, rounds: int = 150) -> HierGAIL:
+    model = quiet(tiny_model(demos=toy_car_demos, latent_dim=latent_dim, kl_limit=kl_limit, transition_lr=1e-2))
+    model.posterior = ActionLabels(latent_dim)
+    for _ in range(rounds):
+        model._train_transition(None)
+    return model
+
+
+def test_kl_limit_is_per_dimension_so_four_dimensions_keep_a_sharp_transition_model(toy_car_demos):
+    """
+    At latent_dim=4 a sharp T costs at least 6 nats. kl_limit=2.0 per dimension (I_c = 8 in all) lets it fit the labels;
+    the same 2.0 as a total (kl_limit=0.5 per dimension) makes beta grow and pushes T to the prior.
+    """
+    per_dimension = bottleneck_run(toy_car_demos, 4, 2.0)
+    assert per_dimension.logger.name_to_value["train/I_c"] == 8.0
+    as_total = bottleneck_run(toy_car_demos, 4, 0.5)
+    assert as_total.logger.name_to_value["train/I_c"] == 2.0
+    free, bound = per_dimension.logger.name_to_value, as_total.logger.name_to_value
+    assert per_dimension.beta < 0.1 < as_total.beta
+    assert bound["train/transition_kl"] < 0.8 * free["train/transition_kl"]
+    assert bound["train/transition_nll"] > free["train/transition_nll"] + 1.0
+
+
+# The learned reward on fixed networks, against a hand computation.
+
+
+def set_linear(module: nn.Module, weight, bias) -> None:
+    (linear,) = [layer for layer in module.modules() if isinstance(layer, nn.Linear)]
+    with th.no_grad():
+        linear.weight.copy_(th.tensor(weight, dtype=th.float32))
+        linear.bias.copy_(th.tensor(bias, dtype=th.float32))
+
+
+def normal_log_pdf(x, mean, log_std):
+    return -0.5 * ((x - mean) / np.exp(log_std)) ** 2 - log_std - 0.5 * np.log(2 * np.pi)
+
+
+def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, mi_coef=0.5, max_importance_weight=2.0))
+    discrete = model.action_space
+    # No hidden layer: each network is one linear map of [s, one-hot(a)] or [c_{t-1}, s].
+    model.discriminator = Discriminator(1, discrete, [])
+    set_linear(model.discriminator, [[0.5, -1.0, 0.0, 2.0]], [0.1])  # logit = 0.5 s + (-1, 0, 2)[a] + 0.1
+    model.posterior = Posterior(1, discrete, 1, [])
+    set_linear(model.posterior, [[0.5, 0, 0, 0], [0, 0, 0, 0]], [0.1, -0.5])  # mean 0.5 s + 0.1, log-std -0.5
+    model.transition = TaskTransitionModel(1, 1, [])
+    set_linear(model.transition, [[0.8, 0], [0, 0]], [0.0, -1.0])  # mean 0.8 c_{t-1}, log-std -1
+    s = np.array([-0.5, 0.2, -1.0, 0.4])
+    a = np.array([0, 1, 2, 2])
+    c = np.array([0.3, -0.8, 1.5, 0.0])
+    c_previous = np.array([0.5, -1.0, -1.0, 0.2])
+    rollout = {
+        "states": th.tensor(s, dtype=th.float32).reshape(-1, 1),
+        "actions": th.tensor(a, dtype=th.float32).reshape(-1, 1),
+        "latents": th.tensor(c, dtype=th.float32).reshape(-1, 1),
+        "previous_latents": th.tensor(c_previous, dtype=th.float32).reshape(-1, 1),
+    }
+    logit = 0.5 * s + np.array([-1.0, 0.0, 2.0])[a] + 0.1
+    d = 1 / (1 + np.exp(-logit))
+    reward_d = np.log(d) - np.log(1 - d)
+    log_q = normal_log_pdf(c, 0.5 * s + 0.1, -0.5)
+    log_w = normal_log_pdf(c, 0.0, 0.0) - normal_log_pdf(c, 0.8 * c_previous, -1.0)
+    w = np.minimum(len(c) * np.exp(log_w) / np.exp(log_w).sum(), 2.0)
+    assert (w == 2.0).any() and (w < 1.0).any(), "the case covers a clipped weight and a small one"
+    expected = reward_d + 0.5 * w * log_q
+    np.testing.assert_allclose(model._learned_reward(rollout), expected, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(reward_d, logit, rtol=1e-6)
+
+
+# The update steps of HierGAIL itself, on fixed batches.
+
+
+def test_train_discriminator_separates_expert_pairs_from_the_agents(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, disc_lr=1e-2))
+    rng = np.random.default_rng(0)
+    # The agent never pushes, where the expert always does.
+    rollout = {
+        "states": th.as_tensor(rng.uniform(-1.2, 0.5, (256, 1)), dtype=th.float32),
+        "actions": th.ones(256, 1),
+    }
+    for _ in range(40):
+        model._train_discriminator(rollout)
+    logged = model.logger.name_to_value
+    assert logged["train/disc_acc_expert"] > 0.95 and logged["train/disc_acc_gen"] > 0.95
+    expert = model.discriminator(th.as_tensor(model.expert.observations), th.as_tensor(model.expert.actions))
+    agent = model.discriminator(rollout["states"], rollout["actions"])
+    assert (expert > 0).float().mean() > 0.95 and (agent < 0).float().mean() > 0.95
+
+
+def test_train_posterior_recovers_the_latent_that_chose_the_action(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, posterior_lr=1e-2))
+    latents = th.as_tensor(np.random.default_rng(0).choice([-1.0, 1.0], (256, 1)), dtype=th.float32)
+    rollout = {
+        "states": th.rand(256, 1) * 1.7 - 1.2,
+        "actions": (latents > 0).float() * 2,  # the sub-task sets the push
+        "latents": latents,
+    }
+    first = None
+    for _ in range(40):
+        model._train_posterior(rollout)
+        first = model.logger.name_to_value["train/posterior_loss"] if first is None else first
+    assert model.logger.name_to_value["train/posterior_loss"] < first - 1.0
+    recovered = model.posterior(rollout["states"], rollout["actions"]).mean
+    assert th.equal(th.sign(recovered), latents)
+
+
+def test_train_transition_fits_the_labelled_demonstrations(toy_car_demos):
+    model = bottleneck_run(toy_car_demos, 1, 100.0, rounds=120)
+    states, labels, previous = model._transition_inputs()
+    predicted = model.transition(previous, states).mean
+    inside = ~th.as_tensor(model.expert.episode_starts)
+    accuracy = (th.sign(predicted) == labels)[inside].float().mean()
+    assert accuracy > 0.95, f"T follows the sub-task on {accuracy:.2f} of the steps"
+    assert model.beta == 0.0
+
+
+def test_beta_rises_while_kl_exceeds_i_c_and_falls_to_zero_below_it(toy_car_demos):
+    model = quiet(tiny_model(demos=toy_car_demos, kl_limit=0.0, beta_lr=0.5))
+    model.posterior = ActionLabels()
+    betas = []
+    for _ in range(3):
+        before = model.beta
+        model._train_transition(None)
+        kl = model.logger.name_to_value["train/transition_kl"]
+        assert model.beta == pytest.approx(before + 0.5 * (kl - 0.0))
+        betas.append(model.beta)
+    assert 0 < betas[0] < betas[1] < betas[2]
+    model.kl_limit = 50.0  # far above any KL of T: the constraint is slack
+    for _ in range(3):
+        before = model.beta
+        model._train_transition(None)
+        assert model.beta == pytest.approx(max(0.0, before + 0.5 * (model.logger.name_to_value["train/transition_kl"] - 50)))
+    assert model.beta == 0.0
