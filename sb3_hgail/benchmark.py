@@ -238,19 +238,18 @@ def merge(task: str, tag: str, out: Path, unit_files: list[Path], command: str) 
     runs = [json.loads(Path(f).read_text()) for f in unit_files]
     if not runs:
         raise ValueError(f"no results files of single runs to merge for {task}{tag} (looked in {out / 'runs'})")
+    first = runs[0]
     for r in runs:
-        if r["task"] != task or r["timesteps"] != runs[0]["timesteps"] or r["eval_episodes"] != runs[0]["eval_episodes"]:
-            raise ValueError(
-                f"{r['task']} {r['method']} seed {r['seed']} was not run with the same task, budget and evaluation"
-            )
+        if (r["task"], r["timesteps"], r["episodes"]) != (task, first["timesteps"], first["episodes"]):
+            raise ValueError(f"{r['task']} {r['method']} seed {r['seed']}: not the task, budget or evaluation of the others")
     runs.sort(key=lambda r: (r["method"], r["seed"]))
     report = {
         "command": command,
         "run_commands": sorted({r.pop("command") for r in runs}),
         "task": task,
-        "timesteps": runs[0]["timesteps"],
+        "timesteps": first["timesteps"],
         "eval_episodes": first["episodes"],
-        "versions": runs[0]["versions"],
+        "versions": first["versions"],
         "summary": summarize(runs),
         "runs": runs,
     }

@@ -159,5 +159,6 @@ def test_phase_scores_match_clusters_to_phases():
     scores = phase_scores([perfect, perfect], 4)
     assert scores["cluster_accuracy"] == 1.0 and scores["nmi"] == pytest.approx(1.0)
     assert scores["switches_per_episode"] == scores["true_switches_per_episode"] == 3.0
-    constant = {"latent": np.zeros((9, 2)) + np.arange(9)[:, None] * 1e-3, "phase": phases}
-    assert phase_scores([constant], 4)["cluster_accuracy"] < 1.0
+    cycling = {"latent": codes[np.arange(9) % 4], "phase": phases}  # four codes, unrelated to the phases
+    scores = phase_scores([cycling], 4)
+    assert scores["cluster_accuracy"] == pytest.approx(4 / 9) and scores["switches_per_episode"] == 8.0
