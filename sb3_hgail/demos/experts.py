@@ -159,6 +159,7 @@ class ExpertEvaluation:
     :param std_return: standard deviation of the episode return
     :param mean_length: mean episode length
     :param success_rate: share of episodes whose last step has ``info["is_success"]``
+    :param success_rate_standard: the same for ``info["is_success_standard"]`` (Fetch's 0.05), where the env has it
     """
 
     env_id: str
@@ -168,6 +169,7 @@ class ExpertEvaluation:
     std_return: float
     mean_length: float
     success_rate: float
+    success_rate_standard: float | None = None
 
 
 def training_env_id(env_id: str) -> str:
@@ -220,10 +222,13 @@ def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, s
     _register(env_id)
     env = make_vec_env(env_id, n_envs=1, seed=seed)
     successes: list[bool] = []
+    standard: list[bool] = []
 
     def note_success(locals_: dict[str, Any], _globals: dict[str, Any]) -> None:
         if locals_["done"]:
             successes.append(bool(locals_["info"].get("is_success", False)))
+            if "is_success_standard" in locals_["info"]:
+                standard.append(bool(locals_["info"]["is_success_standard"]))
 
     returns, lengths = evaluate_policy(
         expert, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True, callback=note_success
@@ -237,6 +242,7 @@ def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, s
         std_return=float(np.std(returns)),
         mean_length=float(np.mean(lengths)),
         success_rate=float(np.mean(successes)),
+        success_rate_standard=float(np.mean(standard)) if standard else None,
     )
 
 

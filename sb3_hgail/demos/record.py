@@ -24,8 +24,11 @@ from sb3_hgail.envs import FULL_STATE_TWINS, position_only
 # "rollout" and "terminal_observation" hold full-state observations, which the saved demonstrations must not carry.
 WRAPPER_INFO_KEYS = frozenset({"rollout", "terminal_observation", "TimeLimit.truncated", "episode"})
 
-# The keep rule: an episode is kept only if its last step reached the goal.
-KEEP_RULE = "keep an episode only if the info of its last step has is_success == True"
+# The keep rule: an episode is kept only if its last step reached the goal (for Fetch, within the standard 0.05).
+KEEP_RULE = (
+    "keep an episode only if the info of its last step has is_success_standard == True where the env reports it "
+    "(Fetch: object within 0.05 of the goal), else is_success == True"
+)
 
 
 def observation_projection(env_id: str) -> Callable[[np.ndarray], np.ndarray] | None:
@@ -38,8 +41,11 @@ def observation_projection(env_id: str) -> Callable[[np.ndarray], np.ndarray] | 
 
 
 def is_success(trajectory: TrajectoryWithRew) -> bool:
-    """The keep rule (``KEEP_RULE``): the last step's info has ``is_success`` True."""
-    return trajectory.infos is not None and bool(trajectory.infos[-1].get("is_success", False))
+    """The keep rule (``KEEP_RULE``): the last step's info has ``is_success_standard`` (else ``is_success``) True."""
+    if trajectory.infos is None:
+        return False
+    last = trajectory.infos[-1]
+    return bool(last.get("is_success_standard", last.get("is_success", False)))
 
 
 @dataclass

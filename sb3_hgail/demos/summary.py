@@ -41,9 +41,21 @@ def summarize(trajectories: Sequence[Trajectory], name: str = "demonstrations", 
         returns = [float(np.sum(t.rews)) for t in trajectories]
         spread = f"{stats['mean_return']:.2f} +- {stats['std_return']:.2f}"
         lines.append(f"  return  mean {spread}  min {min(returns):.2f}  max {max(returns):.2f}")
-    if trajectories[0].infos is not None and "is_success" in trajectories[0].infos[-1]:
-        successes = np.mean([bool(t.infos[-1]["is_success"]) for t in trajectories])
-        lines.append(f"  success rate (last step's is_success)  {successes:.2f}")
+    last = trajectories[0].infos[-1] if trajectories[0].infos is not None else {}
+    for key in ("is_success", "is_success_standard"):
+        if key in last:
+            successes = np.mean([bool(t.infos[-1][key]) for t in trajectories])
+            lines.append(f"  success rate (last step's {key})  {successes:.2f}")
+    if "phase" in last:
+        # Fetch: the steps spent in each true phase, instead of the toy cars' turning points.
+        from sb3_hgail.envs.fetch import PHASES
+
+        lines.append("  episode  length  return    steps per phase (" + ", ".join(PHASES) + ")")
+        for index, trajectory in enumerate(trajectories[:n_episodes]):
+            counts = np.bincount([info["phase"] for info in trajectory.infos], minlength=len(PHASES))
+            ret = f"{float(np.sum(trajectory.rews)):8.2f}" if has_rewards else "       -"
+            lines.append(f"  {index:7d}  {len(trajectory):6d}  {ret}  {' '.join(str(c) for c in counts)}")
+        return "\n".join(lines)
     lines.append("  episode  length  return    start   reversal positions")
     for index, trajectory in enumerate(trajectories[:n_episodes]):
         ret = f"{float(np.sum(trajectory.rews)):8.2f}" if has_rewards else "       -"
