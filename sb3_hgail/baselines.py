@@ -15,6 +15,7 @@ from sb3_hgail.hgail import HierGAIL
 from sb3_hgail.hgail.networks import initial_latents
 
 METHODS = ("hgail", "ppo", "bc", "gail", "cvae", "cvae_t2m")
+LEARNERS = {"hgail": HierGAIL, "ppo": PPO}  # the methods that are SB3 algorithms, saved and resumed as such
 OFFLINE_METHODS = ("bc", "cvae", "cvae_t2m")  # trained on the demonstrations alone, with no env steps
 
 
@@ -33,22 +34,29 @@ def _ppo_arguments(hyperparameters: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in hyperparameters.items() if k in ppo_keys}
 
 
+def build_learner(method: str, env: VecEnv, seed: int, hyperparameters: dict[str, Any]) -> Any:
+    """The untrained SB3 algorithm of a method in ``LEARNERS`` (HierGAIL, or PPO on the env reward)."""
+    hyperparameters = {k: v for k, v in hyperparameters.items() if k not in ("bc_epochs", "gail_bc_epochs")}
+    policy = hyperparameters.pop("policy", "MlpPolicy")
+    if method == "ppo":
+        return PPO(policy, env, seed=seed, **_ppo_arguments(hyperparameters))
+    return LEARNERS[method](policy, env, seed=seed, **hyperparameters)
+
+
 def train_method(method: str, task: str, env: VecEnv, seed: int, timesteps: int, hyperparameters: dict[str, Any]) -> Any:
     """Train ``method`` on ``env`` for ``timesteps`` env steps; returns an object with SB3's ``predict``."""
+    if method in LEARNERS:
+        return build_learner(method, env, seed, hyperparameters).learn(timesteps)
     policy = hyperparameters.pop("policy", "MlpPolicy")
     bc_epochs = hyperparameters.pop("bc_epochs", 50)
     # GAIL starts from a BC policy with this many epochs (the paper's Fetch set-up); 0 starts it from scratch.
     gail_bc_epochs = hyperparameters.pop("gail_bc_epochs", 0)
-    if method == "hgail":
-        return HierGAIL(policy, env, seed=seed, **hyperparameters).learn(timesteps)
     if method in ("cvae", "cvae_t2m"):
         # The CVAE pre-training of HierGAIL alone (no env steps): Q encodes, the policy decodes, T is fitted after.
         model = HierGAIL(policy, env, seed=seed, **hyperparameters).learn(0)
         if method == "cvae":
             model.transition = MarginalLatents(model.latent_dim)
         return model
-    if method == "ppo":
-        return PPO(policy, env, seed=seed, **_ppo_arguments(hyperparameters)).learn(timesteps)
     if method in ("bc", "gail"):
         epochs = bc_epochs if method == "bc" else gail_bc_epochs
         return _train_imitation(method, task, env, seed, timesteps, epochs, hyperparameters)

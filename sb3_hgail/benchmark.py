@@ -78,16 +78,28 @@ def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any
     }
 
 
-def learning_curve(monitor_dir: str, timesteps: int, n_points: int = 25) -> dict[str, list]:
+def learning_curve(
+    monitor_dir: str, timesteps: int, n_points: int = 25, parts: list[dict[str, Any]] | None = None
+) -> dict[str, list]:
     """
     Return and success of the training episodes (SB3's ``results_plotter`` reading of the Monitor files), averaged
     over each of ``n_points`` equal spans of env steps; ``None`` where no episode ended in a span.
+
+    A run resumed from checkpoints wrote one Monitor folder per process: ``parts`` lists them (``monitor_dir``
+    inside ``monitor_dir``, and the env steps ``from_timesteps`` and ``until_timesteps`` each one covers).
     """
     from stable_baselines3.common.results_plotter import X_TIMESTEPS, load_results, ts2xy
 
-    episodes = load_results(monitor_dir)
-    steps, returns = ts2xy(episodes, X_TIMESTEPS)
-    success = episodes["is_success"].to_numpy(dtype=float) if len(episodes) else np.zeros(0)
+    steps, returns, success = [], [], []
+    for part in parts or [{"monitor_dir": ".", "from_timesteps": 0, "until_timesteps": timesteps}]:
+        episodes = load_results(str(Path(monitor_dir) / part["monitor_dir"]))
+        x, y = ts2xy(episodes, X_TIMESTEPS)
+        x = part["from_timesteps"] + np.asarray(x)
+        keep = x <= part["until_timesteps"]  # episodes after the last checkpoint of a killed process were replayed
+        steps.append(x[keep])
+        returns.append(np.asarray(y)[keep])
+        success.append(episodes["is_success"].to_numpy(dtype=float)[keep] if len(episodes) else np.zeros(0))
+    steps, returns, success = np.concatenate(steps), np.concatenate(returns), np.concatenate(success)
     edges = np.linspace(0, timesteps, n_points + 1)
     span = np.digitize(steps, edges[1:-1], right=True)  # an episode ending at a span's last step is in it
     mean = lambda x, i: float(np.mean(x[span == i])) if np.any(span == i) else None  # noqa: E731
@@ -98,25 +110,75 @@ def learning_curve(monitor_dir: str, timesteps: int, n_points: int = 25) -> dict
     }
 
 
+def train_with_checkpoints(
+    method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], folder: Path, every: int
+) -> tuple[Any, Any, dict[str, Any], dict[str, Any]]:
+    """
+    Train an SB3 method (``LEARNERS``) in chunks of ``every`` env steps, saving the model (SB3's ``save``) and the
+    progress to ``folder`` after each chunk; called again with the same folder, it resumes from the last one (SB3's
+    ``load``, ``reset_num_timesteps=False``). Each process writes its episodes to a Monitor folder of its own.
+
+    :return: the model, its env, the constructor arguments and the progress (timesteps, train seconds, parts)
+    """
+    from sb3_hgail.baselines import LEARNERS, build_learner
+
+    folder.mkdir(parents=True, exist_ok=True)
+    progress_path, model_path = folder / "progress.json", folder / "model.zip"
+    progress = json.loads(progress_path.read_text()) if progress_path.is_file() else {"timesteps": 0, "train_seconds": 0.0}
+    parts = progress.setdefault("parts", [])
+    part = {"monitor_dir": f"monitor-{len(parts)}", "from_timesteps": progress["timesteps"]}
+    env, hyperparameters = make_task(task, seed, overrides, str(folder / part["monitor_dir"]))
+    if progress["timesteps"] == 0:
+        model = build_learner(method, env, seed, dict(hyperparameters))
+    else:
+        model = LEARNERS[method].load(model_path, env=env)
+    while progress["timesteps"] < timesteps:
+        start = time.perf_counter()
+        model.learn(min(every, timesteps - progress["timesteps"]), reset_num_timesteps=model.num_timesteps == 0)
+        progress["train_seconds"] += time.perf_counter() - start
+        progress["timesteps"] = part["until_timesteps"] = int(model.num_timesteps)
+        model.save(model_path)
+        if part not in parts:
+            parts.append(part)
+        progress_path.write_text(json.dumps(progress, indent=2))
+    return model, env, hyperparameters, progress
+
+
 def run(
-    method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], n_eval: int, model_path: Path | None
+    method: str,
+    task: str,
+    seed: int,
+    timesteps: int,
+    overrides: dict[str, Any],
+    n_eval: int,
+    model_path: Path | None,
+    checkpoint: tuple[Path, int] | None = None,
 ) -> dict[str, Any]:
-    """One training run and its evaluation; a HierGAIL model is saved to ``model_path``."""
+    """
+    One training run and its evaluation; a HierGAIL model is saved to ``model_path``. With ``checkpoint``, a
+    (folder, every) pair, an SB3 method trains through ``train_with_checkpoints`` and resumes from that folder.
+    """
     import torch as th
 
-    from sb3_hgail.baselines import train_method
+    from sb3_hgail.baselines import LEARNERS, train_method
 
     th.set_num_threads(1)
     with tempfile.TemporaryDirectory(prefix=f"{method}-{seed}-") as monitor_dir:
-        env, hyperparameters = make_task(task, seed, overrides, monitor_dir)
-        start = time.perf_counter()
-        model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
-        train_seconds = time.perf_counter() - start
+        if checkpoint is not None and method in LEARNERS:
+            model, env, hyperparameters, progress = train_with_checkpoints(
+                method, task, seed, timesteps, overrides, *checkpoint
+            )
+            train_seconds, monitor_dir, parts = progress["train_seconds"], str(checkpoint[0]), progress["parts"]
+        else:
+            env, hyperparameters = make_task(task, seed, overrides, monitor_dir)
+            start = time.perf_counter()
+            model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
+            train_seconds, parts = time.perf_counter() - start, None
         saved = method == "hgail" and model_path is not None
         if saved:
             model.save(model_path)
         peak_memory_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # before reading the curve
-        curve = None if method in OFFLINE_METHODS else learning_curve(monitor_dir, timesteps)
+        curve = None if method in OFFLINE_METHODS else learning_curve(monitor_dir, timesteps, parts=parts)
     return {
         "method": method,
         "task": task,
@@ -220,13 +282,20 @@ def run_unit(
     out: Path,
     tag: str,
     command: str,
+    checkpoint_every: int | None = None,
 ) -> dict[str, Any]:
-    """One run as a unit: trains, evaluates and writes its own self-contained results file (``unit_path``)."""
+    """
+    One run as a unit: trains, evaluates and writes its own self-contained results file (``unit_path``). With
+    ``checkpoint_every``, HierGAIL and PPO checkpoint to ``<out>/checkpoints/<task><tag>-<method>-seed<seed>/`` and
+    the same command resumes there.
+    """
     model_path = out / "models" / f"{task}{tag}-{method}-seed{seed}.zip" if method == "hgail" else None
     if model_path is not None:
         model_path.parent.mkdir(parents=True, exist_ok=True)
     unit = {"command": command, "versions": package_versions(), "tag": tag, "overrides": overrides}
-    unit |= run(method, task, seed, timesteps, overrides, n_eval, model_path)
+    name = unit_path(out, task, tag, method, seed).stem
+    checkpoint = None if checkpoint_every is None else (out / "checkpoints" / name, checkpoint_every)
+    unit |= run(method, task, seed, timesteps, overrides, n_eval, model_path, checkpoint)
     path = unit_path(out, task, tag, method, seed)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(unit, indent=2))
@@ -294,6 +363,11 @@ def build_unit_parsers() -> tuple[argparse.ArgumentParser, argparse.ArgumentPars
     _add_run_arguments(run_parser)
     run_parser.add_argument("--method", required=True, choices=METHODS)
     run_parser.add_argument("--seed", type=int, required=True)
+    run_parser.add_argument(
+        "--checkpoint-every",
+        type=int,
+        help="save HierGAIL or PPO every N env steps under OUT/checkpoints/, and resume from there when run again",
+    )
     merge_parser = argparse.ArgumentParser(prog="python -m sb3_hgail.benchmark merge", description=merge.__doc__)
     merge_parser.add_argument("--task", required=True)
     merge_parser.add_argument("--tag", default="")
@@ -314,9 +388,8 @@ def main(argv: list[str] | None = None) -> None:
     if argv[:1] == ["run"]:
         args = run_parser.parse_args(argv[1:])
         timesteps = int(args.timesteps or task_hyperparameters(args.task)["n_timesteps"])
-        r = run_unit(
-            args.method, args.task, args.seed, timesteps, args.hyperparams, args.eval_episodes, args.out, args.tag, command
-        )
+        spec = (args.task, args.seed, timesteps, args.hyperparams, args.eval_episodes, args.out, args.tag, command)
+        r = run_unit(args.method, *spec, checkpoint_every=args.checkpoint_every)
         print(f"{r['method']} seed {r['seed']}: {_outcome(r)}; wrote the results file of the run")
         return
     if argv[:1] == ["merge"]:

@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from stable_baselines3 import PPO
 
 from sb3_hgail import HierGAIL
 from sb3_hgail.benchmark import best_and_median, learning_curve
@@ -162,3 +163,23 @@ def test_phase_scores_match_clusters_to_phases():
     cycling = {"latent": codes[np.arange(9) % 4], "phase": phases}  # four codes, unrelated to the phases
     scores = phase_scores([cycling], 4)
     assert scores["cluster_accuracy"] == pytest.approx(4 / 9) and scores["switches_per_episode"] == 8.0
+
+
+@pytest.mark.parametrize("method", ["hgail", "ppo"])
+def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_path):
+    from sb3_hgail.benchmark import train_with_checkpoints
+
+    overrides = {**TINY, "n_envs": 1}
+    folder = tmp_path / "checkpoints" / f"MountainToyCar-v1-{method}-seed0"
+    # A first process that stops (or is stopped) after 64 of the 128 steps, at its checkpoint.
+    *_, progress = train_with_checkpoints(method, "MountainToyCar-v1", 0, 64, overrides, folder, every=64)
+    assert progress["timesteps"] == 64 and (folder / "model.zip").is_file()
+    common = ["--task", "MountainToyCar-v1", "--timesteps", "128", "--eval-episodes", "2", "--out", str(tmp_path)]
+    argv = ["run", *common, "--method", method, "--seed", "0", "--hyperparams", json.dumps(overrides)]
+    benchmark_main([*argv, "--checkpoint-every", "64"])
+    progress = json.loads((folder / "progress.json").read_text())
+    assert progress["timesteps"] == 128
+    assert [(p["from_timesteps"], p["until_timesteps"]) for p in progress["parts"]] == [(0, 64), (64, 128)]
+    unit = json.loads((tmp_path / "runs" / f"MountainToyCar-v1-{method}-seed0.json").read_text())
+    assert unit["timesteps"] == 128 and unit["train_seconds"] == pytest.approx(progress["train_seconds"])
+    assert (HierGAIL if method == "hgail" else PPO).load(folder / "model.zip").num_timesteps == 128
