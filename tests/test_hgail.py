@@ -121,8 +121,8 @@ def test_latent_resets_at_episode_boundaries():
     class Counter(TaskTransitionModel):
         """c_t = c_{t-1} + 1: the latent counts the steps since the episode began."""
 
-        def next_latents(self, previous_latents, observations, deterministic, rng):
-            return previous_latents + 1
+        def draw_latents(self, previous_latents, observations, deterministic, rng):
+            return previous_latents + 1, np.zeros(len(previous_latents), dtype=np.float32)
 
     venv = DummyVecEnv([lambda: gym.make("MountainToyCar-v1", max_episode_steps=5)] * 2)
     env = TaskTransitionVecEnv(venv, latent_dim=1, deterministic=True)
@@ -138,7 +138,6 @@ def test_latent_resets_at_episode_boundaries():
         if dones[0]:
             assert infos[0]["terminal_observation"].shape == (2,)
             assert infos[0]["terminal_observation"][-1] == 6, "the terminal latent continues the old episode"
-    assert len(env.previous_latents_history) == 10
 
 
 def test_hand_written_transition_and_policy_solve_toy_car(toy_car_demos):

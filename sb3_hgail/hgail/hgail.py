@@ -15,11 +15,10 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import maybe_make_env
-from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.save_util import load_from_zip_file
-from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 from stable_baselines3.common.utils import obs_as_tensor
 from stable_baselines3.common.vec_env import VecEnv
 
@@ -34,6 +33,7 @@ from sb3_hgail.hgail.losses import (
     update_beta,
 )
 from sb3_hgail.hgail.networks import Discriminator, Posterior, TaskTransitionModel, initial_latents, marginal
+from sb3_hgail.hgail.rollout import LatentRolloutBuffer, LatentRolloutCallback
 from sb3_hgail.hgail.wrapper import TaskTransitionVecEnv
 
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
@@ -115,6 +115,11 @@ class HierGAIL(PPO):
         env_id = env_id_of(env)
         if env is not None and not isinstance(env, TaskTransitionVecEnv):
             env = self.wrap_latent_env(env, self.latent_dim, initial_latent, kwargs.get("verbose", 0))
+        buffer_class = kwargs.get("rollout_buffer_class") or LatentRolloutBuffer
+        if not issubclass(buffer_class, LatentRolloutBuffer):
+            raise ValueError(f"rollout_buffer_class must be a subclass of LatentRolloutBuffer, got {buffer_class.__name__}")
+        kwargs["rollout_buffer_class"] = buffer_class
+        kwargs["rollout_buffer_kwargs"] = {**(kwargs.get("rollout_buffer_kwargs") or {}), "latent_dim": self.latent_dim}
         super().__init__(policy, env, _init_setup_model=False, **kwargs)
         self.mi_coef = mi_coef
         self.kl_limit = kl_limit
@@ -213,10 +218,15 @@ class HierGAIL(PPO):
 
     # Phase 1: D, Q and the learned reward, between the rollout and the PPO update.
 
+    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
+        # Around the user's callback, so that it hears of the rollout's end once the learned reward is in the buffer.
+        callback = LatentRolloutCallback(super()._init_callback(callback, progress_bar))
+        callback.init_callback(self)
+        return callback
+
     def collect_rollouts(
-        self, env: VecEnv, callback: BaseCallback, rollout_buffer: RolloutBuffer, n_rollout_steps: int
+        self, env: VecEnv, callback: LatentRolloutCallback, rollout_buffer: LatentRolloutBuffer, n_rollout_steps: int
     ) -> bool:
-        self.env.previous_latents_history.clear()
         if not super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps):
             return False
         rollout = self._rollout_data(rollout_buffer)
@@ -227,24 +237,34 @@ class HierGAIL(PPO):
         with th.no_grad():
             last_values = self.policy.predict_values(obs_as_tensor(self._last_obs, self.device))
         rollout_buffer.compute_returns_and_advantage(last_values, self._last_episode_starts)
+        callback.rollout_end()
         return True
 
-    def _rollout_data(self, rollout_buffer: RolloutBuffer) -> dict[str, th.Tensor]:
-        """States, actions (clipped as the env received them), latents and previous latents of the rollout."""
+    def _rollout_data(self, rollout_buffer: LatentRolloutBuffer) -> dict[str, th.Tensor]:
+        """
+        States, actions (clipped as the env received them), latents, previous latents and the importance weights
+        w_t of eq. (3) of the rollout, scored with the log T of each latent when it was drawn.
+        """
         observations = rollout_buffer.observations.reshape(-1, self.observation_space.shape[0])
         actions = rollout_buffer.actions.reshape(len(observations), -1)
         if isinstance(self.action_space, spaces.Box):
             actions = np.clip(actions, self.action_space.low, self.action_space.high)
-        history = self.env.previous_latents_history
-        if len(history) != rollout_buffer.buffer_size:
-            raise RuntimeError(f"the wrapper saw {len(history)} steps in a rollout of {rollout_buffer.buffer_size}")
-        previous = np.stack(history)
         as_tensor = lambda x: th.as_tensor(x, dtype=th.float32, device=self.device)  # noqa: E731
+        latents = as_tensor(observations[:, -self.latent_dim :])
+        weights = importance_weights(
+            marginal(self.latent_dim, self.device).log_prob(latents),
+            as_tensor(rollout_buffer.latent_log_probs.reshape(-1)),
+            self.max_importance_weight,
+        )
+        self.logger.record("train/importance_weight_mean", weights.weights.mean().item())
+        self.logger.record("train/importance_weight_max", weights.max_raw.item())
+        self.logger.record("train/importance_weight_clipped_share", weights.clipped_share.item())
         return {
             "states": as_tensor(observations[:, : -self.latent_dim]),
-            "latents": as_tensor(observations[:, -self.latent_dim :]),
+            "latents": latents,
             "actions": as_tensor(actions),
-            "previous_latents": as_tensor(previous.reshape(-1, self.latent_dim)),
+            "previous_latents": as_tensor(rollout_buffer.previous_latents.reshape(-1, self.latent_dim)),
+            "weights": weights.weights,
         }
 
     def _expert_states(self) -> th.Tensor:
@@ -292,19 +312,11 @@ class HierGAIL(PPO):
         """r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t), eq. (3)-(4)."""
         states, actions, latents = rollout["states"], rollout["actions"], rollout["latents"]
         reward_d = discriminator_reward(self.discriminator(states, actions))
-        log_q = self.posterior(states, actions).log_prob(latents)
-        log_t = self.transition(rollout["previous_latents"], states).log_prob(latents)
-        weights = importance_weights(
-            marginal(self.latent_dim, self.device).log_prob(latents), log_t, self.max_importance_weight
-        )
-        reward_mi = weights.weights * log_q
+        reward_mi = rollout["weights"] * self.posterior(states, actions).log_prob(latents)
         reward = reward_d + self.mi_coef * reward_mi
         self.logger.record("rollout/learned_reward_mean", reward.mean().item())
         self.logger.record("rollout/disc_reward_mean", reward_d.mean().item())
         self.logger.record("rollout/mi_reward_mean", reward_mi.mean().item())
-        self.logger.record("train/importance_weight_mean", weights.weights.mean().item())
-        self.logger.record("train/importance_weight_max", weights.max_raw.item())
-        self.logger.record("train/importance_weight_clipped_share", weights.clipped_share.item())
         return reward.cpu().numpy()
 
     # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.

@@ -71,16 +71,22 @@ class TaskTransitionModel(GaussianHead):
         self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
     ) -> np.ndarray:
         """Draw c_t ~ T(. | c_{t-1}, s_t) for a batch (its mean when ``deterministic``); numpy in and out."""
+        return self.draw_latents(previous_latents, observations, deterministic, rng)[0]
+
+    def draw_latents(
+        self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """As :meth:`next_latents`, and log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now."""
         # Called once per env step on a handful of rows, where torch's per-call overhead is most of the cost:
         # the same layers in numpy, on a copy of the weights taken whenever they have changed.
         x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
         for layer in self._numpy_layers():
             x = layer(x)
-        mean, log_std = x[:, : self.latent_dim], x[:, self.latent_dim :]
-        if deterministic:
-            return mean
-        std = np.exp(np.minimum(np.maximum(log_std, LOG_STD_MIN), LOG_STD_MAX))
-        return mean + std * rng.standard_normal(mean.shape).astype(np.float32)
+        mean, log_std = x[:, : self.latent_dim], np.clip(x[:, self.latent_dim :], LOG_STD_MIN, LOG_STD_MAX)
+        noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
+        # The Gaussian's log-density at mean + std * noise.
+        log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * self.latent_dim * np.log(2 * np.pi)
+        return mean + np.exp(log_std) * noise, log_probs.astype(np.float32)
 
     def _numpy_layers(self) -> list:
         # Every in-place update (optimiser step, load_state_dict) bumps a tensor's version; new storage moves its pointer.

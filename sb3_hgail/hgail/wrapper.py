@@ -27,8 +27,9 @@ class TaskTransitionVecEnv(VecEnvWrapper):
     latent distribution. The env reward is hidden from the learner (reported as ``0``, and kept in
     ``info["env_reward"]``): HierGAIL's reward replaces it. Episode returns stay true in ``Monitor``.
 
-    ``previous_latents_history`` holds c_{t-1} of each step taken since it was last cleared, so that the
-    importance weights of the rollout can be computed without guessing the latent that opened an episode.
+    The info of each step also reports what the learner needs of the latent it acted on: ``info["previous_latent"]``,
+    c_{t-1}, fresh at an episode's first step, and ``info["latent_log_prob"]``, log T(c_t | c_{t-1}, s_t) when c_t
+    was drawn, as HierGAIL scores the importance weight of eq. (3) with the T that drew the latent.
 
     :param venv: the vectorized env (``VecNormalize`` goes inside this wrapper, so the latent is never normalised)
     :param latent_dim: size of the sub-task latent
@@ -46,7 +47,7 @@ class TaskTransitionVecEnv(VecEnvWrapper):
         self.rng = np.random.default_rng()
         self.latents = np.zeros((self.num_envs, latent_dim), dtype=np.float32)
         self.previous_latents = np.zeros_like(self.latents)
-        self.previous_latents_history: list[np.ndarray] = []
+        self.latent_log_probs = np.zeros(self.num_envs, dtype=np.float32)
 
     def seed(self, seed: int | None = None):
         self.rng = np.random.default_rng(seed)
@@ -55,33 +56,30 @@ class TaskTransitionVecEnv(VecEnvWrapper):
     def _initial(self, n: int) -> np.ndarray:
         return initial_latents(n, self.latent_dim, self.initial_latent, self.rng, self.deterministic)
 
-    def _next(self, previous_latents: np.ndarray, observations: np.ndarray) -> np.ndarray:
+    def _draw(self, previous_latents: np.ndarray, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self.transition is None:
             raise RuntimeError("TaskTransitionVecEnv has no task transition model yet; HierGAIL attaches it")
-        return self.transition.next_latents(previous_latents, observations, self.deterministic, self.rng)
+        return self.transition.draw_latents(previous_latents, observations, self.deterministic, self.rng)
 
     def reset(self) -> VecEnvObs:
         observations = self.venv.reset()
         self.previous_latents = self._initial(self.num_envs)
-        self.latents = self._next(self.previous_latents, observations)
+        self.latents, self.latent_log_probs = self._draw(self.previous_latents, observations)
         return np.concatenate([observations, self.latents], axis=1)
-
-    def step_async(self, actions: np.ndarray) -> None:
-        self.previous_latents_history.append(self.previous_latents.copy())
-        self.venv.step_async(actions)
 
     def step_wait(self) -> VecEnvStepReturn:
         observations, rewards, dones, infos = self.venv.step_wait()
-        previous = self.latents.copy()
-        for info, reward in zip(infos, rewards, strict=True):
+        for i, (info, reward) in enumerate(zip(infos, rewards, strict=True)):
             info["env_reward"] = float(reward)
+            info["previous_latent"], info["latent_log_prob"] = self.previous_latents[i], float(self.latent_log_probs[i])
+        previous = self.latents.copy()
         for i in np.flatnonzero(dones):
             terminal = infos[i].get("terminal_observation")
             if terminal is not None:
                 # SB3 bootstraps timeouts from the value of the terminal observation, which needs its latent.
-                terminal_latent = self._next(previous[i : i + 1], terminal[None])[0]
+                terminal_latent = self._draw(previous[i : i + 1], terminal[None])[0][0]
                 infos[i]["terminal_observation"] = np.concatenate([terminal, terminal_latent])
             previous[i] = self._initial(1)[0]
         self.previous_latents = previous
-        self.latents = self._next(previous, observations)
+        self.latents, self.latent_log_probs = self._draw(previous, observations)
         return np.concatenate([observations, self.latents], axis=1), np.zeros_like(rewards), dones, infos

@@ -1,0 +1,185 @@
+"""What a rollout holds when PPO trains on it: the learned reward, c_{t-1}, log T, and what callbacks see of them."""
+
+import copy
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv
+from test_hgail import tiny_model
+
+import sb3_hgail.hgail.hgail as hgail_module
+from sb3_hgail import HierGAIL
+from sb3_hgail.hgail.networks import TaskTransitionModel
+
+
+class BufferAtRolloutEnd(BaseCallback):
+    """Copies what the rollout buffer holds when ``on_rollout_end`` arrives."""
+
+    def __init__(self):
+        super().__init__()
+        self.seen: list[dict[str, np.ndarray]] = []
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        buffer = self.model.rollout_buffer
+        self.seen.append({name: getattr(buffer, name).copy() for name in ("rewards", "advantages", "returns")})
+
+
+def spy_on_train(model):
+    """Copies the rollout buffer's rewards, advantages and returns at the start of each PPO update."""
+    trained, train = [], model.train
+
+    def train_and_record():
+        buffer = model.rollout_buffer
+        trained.append({name: getattr(buffer, name).copy() for name in ("rewards", "advantages", "returns")})
+        train()
+
+    model.train = train_and_record
+    return trained
+
+
+def spy_on_rollout_data(model):
+    """What ``_rollout_data`` gives D, Q and the reward in training, with the buffer's episode starts beside it."""
+    rollouts, rollout_data = [], model._rollout_data
+
+    def record(buffer):
+        rollouts.append({**rollout_data(buffer), "episode_starts": buffer.episode_starts.copy()})
+        return rollouts[-1]
+
+    model._rollout_data = record
+    return rollouts
+
+
+def test_callbacks_see_the_learned_reward_and_its_advantages(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos)
+    trained = spy_on_train(model)
+    recorder = BufferAtRolloutEnd()
+    model.learn(128, callback=[recorder])
+    assert recorder.n_calls == 128, "on_step reaches the user's callback"
+    assert len(recorder.seen) == len(trained) == 2
+    for seen, used in zip(recorder.seen, trained, strict=True):
+        assert np.abs(used["rewards"]).min() > 0, "PPO trains on the learned reward"
+        for name in seen:
+            np.testing.assert_array_equal(seen[name], used[name], err_msg=name)
+
+
+def test_importance_weight_scored_with_the_transition_model_that_drew_the_latent(toy_car_demos, monkeypatch):
+    """The first step of a rollout was drawn by T before its last update; its w_t must use that T."""
+    env = make_vec_env("MountainToyCar-v1", n_envs=2, seed=0)
+    model = tiny_model(env, toy_car_demos)
+    snapshots = []  # T as it was during each rollout
+
+    class SnapshotT(BaseCallback):
+        def _on_rollout_start(self):
+            snapshots.append(copy.deepcopy(self.model.transition))
+
+        def _on_step(self):
+            return True
+
+    log_t_used, weights = [], hgail_module.importance_weights
+    monkeypatch.setattr(
+        hgail_module,
+        "importance_weights",
+        lambda log_r, log_t, clip: log_t_used.append(log_t.clone()) or weights(log_r, log_t, clip),
+    )
+    rollouts = spy_on_rollout_data(model)
+    model.learn(256, callback=SnapshotT())
+    assert len(log_t_used) == len(rollouts) == len(snapshots) == 2
+    second, n_envs = rollouts[1], env.num_envs
+    with th.no_grad():
+        log_t_now = snapshots[1](second["previous_latents"], second["states"]).log_prob(second["latents"])
+        log_t_before = snapshots[0](second["previous_latents"], second["states"]).log_prob(second["latents"])
+    assert (log_t_now[:n_envs] - log_t_before[:n_envs]).abs().min() > 1e-4, "T moved between the rollouts"
+    expected = th.cat([log_t_before[:n_envs], log_t_now[n_envs:]])
+    th.testing.assert_close(log_t_used[1], expected, rtol=1e-5, atol=1e-5)
+
+
+def test_numpy_log_probability_of_the_drawn_latents_matches_torch():
+    t = TaskTransitionModel(2, 3, [8])
+    rng = np.random.default_rng(0)
+    previous, states = rng.standard_normal((50, 3)).astype(np.float32), rng.standard_normal((50, 2)).astype(np.float32)
+    for deterministic in (True, False):
+        latents, log_probs = t.draw_latents(previous, states, deterministic, rng)
+        with th.no_grad():
+            expected = t(th.as_tensor(previous), th.as_tensor(states)).log_prob(th.as_tensor(latents)).numpy()
+        np.testing.assert_allclose(log_probs, expected, rtol=1e-5, atol=1e-5)
+
+
+def counting_transition(model):
+    """Make the model act with c_t = c_{t-1} + 1 and report log T = c_{t-1}, so that every row tells where it came from."""
+    model.transition.draw_latents = lambda previous, observations, deterministic, rng: (previous + 1, previous[:, 0].copy())
+
+
+def test_previous_latent_in_training_is_the_one_each_env_used(toy_car_demos):
+    """Two envs whose episodes end at different steps; after each auto-reset the previous latent is a fresh c_-1."""
+    venv = DummyVecEnv([lambda n=n: Monitor(gym.make("MountainToyCar-v1", max_episode_steps=n)) for n in (5, 7)])
+    model = tiny_model(venv, toy_car_demos, n_steps=16)
+    counting_transition(model)
+    rollouts = spy_on_rollout_data(model)
+    model.learn(32)
+    steps, n_envs = 16, 2
+    rollout = {k: np.asarray(v).reshape(steps, n_envs, -1)[..., 0] for k, v in rollouts[0].items() if k != "weights"}
+    previous, latents, starts = rollout["previous_latents"], rollout["latents"], rollout["episode_starts"].astype(bool)
+    assert not np.array_equal(starts[:, 0], starts[:, 1]), "the envs' episodes end at different steps"
+    assert starts[[0, 5, 10, 15], 0].all() and starts[[0, 7, 14], 1].all() and starts.sum() == 7
+    np.testing.assert_array_equal(latents, previous + 1, err_msg="each row's c_t was drawn from its own c_t-1")
+    carried = ~starts[1:]
+    np.testing.assert_array_equal(previous[1:][carried], latents[:-1][carried], err_msg="c_t-1 is the env's last latent")
+    assert (np.abs(previous[starts]) <= 1).all(), "a fresh c_-1 from U(-1, 1) opens each episode"
+    assert (latents[:-1][~carried] >= 3).all(), "and not the latent that ended the episode before"
+    buffer = model.rollout_buffer  # after PPO's update, its rows are env by env
+    np.testing.assert_array_equal(buffer.latent_log_probs.reshape(-1), previous.T.reshape(-1), err_msg="log T row for row")
+    np.testing.assert_array_equal(buffer.previous_latents[:, 0], previous.T.reshape(-1))
+    np.testing.assert_array_equal(buffer.observations[:, -1], latents.T.reshape(-1))
+
+
+def test_timeout_bootstrap_survives_the_learned_reward(toy_car_demos):
+    """SB3 adds gamma * V(terminal observation) to the reward of a truncated step; the learned reward is added to it."""
+    venv = DummyVecEnv([lambda: Monitor(gym.make("MountainToyCar-v1", max_episode_steps=5))])
+    model = tiny_model(venv, toy_car_demos, n_steps=16, batch_size=16)
+    learned, learned_reward = [], model._learned_reward
+    model._learned_reward = lambda rollout: learned.append(learned_reward(rollout)) or learned[-1]
+
+    class Bootstraps(BaseCallback):
+        """The bootstrap SB3 adds at each step, from the infos and the policy as they are during the rollout."""
+
+        def __init__(self):
+            super().__init__()
+            self.bootstraps, self.rewards = [], None
+
+        def _on_step(self):
+            info = self.locals["infos"][0]
+            value = 0.0
+            if self.locals["dones"][0] and info.get("TimeLimit.truncated", False):
+                with th.no_grad():
+                    terminal = th.as_tensor(info["terminal_observation"][None])
+                    value = self.model.gamma * self.model.policy.predict_values(terminal).item()
+            self.bootstraps.append(value)
+            return True
+
+        def _on_rollout_end(self):
+            self.rewards = self.model.rollout_buffer.rewards[:, 0].copy()
+
+    callback = Bootstraps()
+    model.learn(16, callback=callback)
+    bootstraps = np.array(callback.bootstraps, dtype=np.float32)
+    assert np.count_nonzero(bootstraps) == 3, "episodes truncated at steps 5, 10 and 15"
+    np.testing.assert_allclose(callback.rewards, learned[0] + bootstraps, rtol=1e-5, atol=1e-5)
+
+
+def test_set_env_and_load_keep_recording_latents(tmp_path, toy_car_demos):
+    model = tiny_model(demos=toy_car_demos).learn(64)
+    model.save(tmp_path / "model.zip")
+    loaded = HierGAIL.load(tmp_path / "model.zip")
+    loaded.set_env(DummyVecEnv([lambda: Monitor(gym.make("MountainToyCar-v1", max_episode_steps=5))]))
+    counting_transition(loaded)
+    rollouts = spy_on_rollout_data(loaded)
+    loaded.learn(128, reset_num_timesteps=False)
+    rollout = rollouts[-1]
+    np.testing.assert_array_equal(rollout["latents"], rollout["previous_latents"] + 1)
