@@ -4,15 +4,18 @@ import copy
 
 import gymnasium as gym
 import numpy as np
+import pytest
 import torch as th
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv
 from test_hgail import tiny_model
 
 import sb3_hgail.hgail.hgail as hgail_module
 from sb3_hgail import HierGAIL
+from sb3_hgail.hgail.losses import posterior_loss
 from sb3_hgail.hgail.networks import TaskTransitionModel
 
 
@@ -183,3 +186,30 @@ def test_set_env_and_load_keep_recording_latents(tmp_path, toy_car_demos):
     loaded.learn(128, reset_num_timesteps=False)
     rollout = rollouts[-1]
     np.testing.assert_array_equal(rollout["latents"], rollout["previous_latents"] + 1)
+
+
+def test_posterior_weighted_by_importance_weights(toy_car_demos):
+    """With ``posterior_weighting="importance"`` Q fits the rows of high w_t; unweighted, all rows alike."""
+    n = 512
+    states = th.full((n, 1), -0.5)
+    actions = th.full((n,), 2.0)
+    latents = th.cat([th.full((n // 2, 1), 2.0), th.full((n // 2, 1), -2.0)])
+    weights = th.cat([th.full((n // 2,), 2.0), th.zeros(n // 2)])  # mean one, as the self-normalised w_t
+    rollout = {"states": states, "actions": actions, "latents": latents, "weights": weights}
+    means = {}
+    for weighting in ("importance", "none"):
+        model = tiny_model(
+            demos=toy_car_demos, posterior_weighting=weighting, posterior_epochs=50, posterior_lr=1e-2, pretrain_epochs=0
+        )
+        model.set_logger(configure(None, []))
+        model._train_posterior(rollout)
+        with th.no_grad():
+            means[weighting] = model.posterior(states[:1], actions[:1]).mean.item()
+    assert means["importance"] > 1.5 and abs(means["none"]) < 0.5, means
+    q, c = th.distributions.Normal(th.zeros(2), th.ones(2)), th.tensor([-1.0, -3.0])
+    th.testing.assert_close(
+        posterior_loss(q, c, th.tensor([0.5, 1.5])), (0.5 * q.log_prob(c)[0] + 1.5 * q.log_prob(c)[1]) / -2
+    )
+    th.testing.assert_close(posterior_loss(q, c), -q.log_prob(c).mean())
+    with pytest.raises(ValueError, match="posterior_weighting='prior'"):
+        tiny_model(demos=toy_car_demos, posterior_weighting="prior")

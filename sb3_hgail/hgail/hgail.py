@@ -37,6 +37,7 @@ from sb3_hgail.hgail.rollout import LatentRolloutBuffer, LatentRolloutCallback
 from sb3_hgail.hgail.wrapper import TaskTransitionVecEnv
 
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
+POSTERIOR_WEIGHTINGS = ("none", "importance")
 
 
 class HierGAIL(PPO):
@@ -59,6 +60,8 @@ class HierGAIL(PPO):
     :param beta_init: initial value of the dual variable beta
     :param beta_lr: alpha_beta of eq. (7), the dual variable's step size
     :param max_importance_weight: clip of the self-normalised importance weights w_t of eq. (3)
+    :param posterior_weighting: how Q's log-likelihood is weighted over the rollout: ``"importance"`` by w_t, as
+        the L_I of eq. (3)-(4) that Q maximises, or ``"none"``, a plain mean
     :param disc_lr: learning rate of the discriminator D
     :param posterior_lr: learning rate of the posterior Q
     :param transition_lr: learning rate of the task transition model T
@@ -92,6 +95,7 @@ class HierGAIL(PPO):
         beta_init: float = 0.0,
         beta_lr: float = 0.01,
         max_importance_weight: float = 10.0,
+        posterior_weighting: str = "none",
         disc_lr: float = 3e-4,
         posterior_lr: float = 1e-3,
         transition_lr: float = 1e-3,
@@ -126,6 +130,11 @@ class HierGAIL(PPO):
         self.beta = beta_init
         self.beta_lr = beta_lr
         self.max_importance_weight = max_importance_weight
+        if posterior_weighting not in POSTERIOR_WEIGHTINGS:
+            raise ValueError(
+                f"posterior_weighting={posterior_weighting!r} is not supported; expected one of {POSTERIOR_WEIGHTINGS}"
+            )
+        self.posterior_weighting = posterior_weighting
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
         self.aux_batch_size, self.transition_batch_size = aux_batch_size, transition_batch_size
@@ -297,9 +306,12 @@ class HierGAIL(PPO):
         self.logger.record("train/disc_acc_gen", stats.acc_gen.item())
 
     def _train_posterior(self, rollout: dict[str, th.Tensor]) -> None:
+        weighted = self.posterior_weighting == "importance"
         for batch in self._minibatches(len(rollout["states"]), self.posterior_epochs):
             loss = posterior_loss(
-                self.posterior(rollout["states"][batch], rollout["actions"][batch]), rollout["latents"][batch]
+                self.posterior(rollout["states"][batch], rollout["actions"][batch]),
+                rollout["latents"][batch],
+                rollout["weights"][batch] if weighted else None,
             )
             self.posterior.optimizer.zero_grad()
             loss.backward()

@@ -31,9 +31,13 @@ def discriminator_reward(logits: th.Tensor) -> th.Tensor:
     return logits
 
 
-def posterior_loss(posterior: Distribution, latents: th.Tensor) -> th.Tensor:
-    """Minus log Q(c_t | s_t, a_t) on the agent's own (s_t, a_t, c_t): the posterior part of eq. (4)."""
-    return -posterior.log_prob(latents).mean()
+def posterior_loss(posterior: Distribution, latents: th.Tensor, weights: th.Tensor | None = None) -> th.Tensor:
+    """
+    Minus log Q(c_t | s_t, a_t) on the agent's own (s_t, a_t, c_t), the posterior part of eq. (4): weighted by the
+    importance weights w_t of eq. (3) as in L_I when ``weights`` are given, a plain mean otherwise.
+    """
+    log_q = posterior.log_prob(latents)
+    return -(log_q if weights is None else weights * log_q).mean()
 
 
 class ImportanceWeights(NamedTuple):
