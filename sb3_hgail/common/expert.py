@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import gymnasium as gym
@@ -51,3 +53,27 @@ def expert_data(
     else:
         actions = actions.astype(np.float32).reshape(len(actions), -1)
     return ExpertData(observations.reshape(len(observations), -1), actions, starts)
+
+
+def demonstrations_source(demonstrations: Any, env_id: str | None) -> str | None:
+    """
+    Where ``demonstrations`` can be read again from: an absolute path, or an env id (``None`` given: the bundled
+    demonstrations of ``env_id``); ``None`` for trajectories in memory.
+    """
+    if demonstrations is None:
+        return env_id
+    if isinstance(demonstrations, str | os.PathLike):
+        path = Path(demonstrations)
+        return str(path.resolve()) if path.exists() else str(demonstrations)
+    return None
+
+
+def reread_expert_data(source: str, observation_space: spaces.Space, action_space: spaces.Space) -> ExpertData:
+    """:func:`expert_data` of a model saved without its demonstrations, from the ``source`` it keeps instead."""
+    try:
+        return expert_data(source, None, observation_space, action_space)
+    except (FileNotFoundError, ValueError) as error:
+        raise type(error)(
+            f"this model was saved without its demonstrations (save_demonstrations=False) and reads them again from "
+            f"{source!r}, which failed: {error}"
+        ) from error

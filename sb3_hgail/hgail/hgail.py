@@ -23,7 +23,7 @@ from stable_baselines3.common.utils import obs_as_tensor
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
-from sb3_hgail.common.expert import ExpertData, env_id_of, expert_data
+from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
 from sb3_hgail.hgail.losses import (
     discriminator_loss,
     discriminator_reward,
@@ -53,6 +53,9 @@ class HierGAIL(PPO):
     :param env: the environment to learn from (an id registered with gymnasium, an env or a VecEnv)
     :param demonstrations: a path, an env id or imitation trajectories; ``None`` takes the bundled
         demonstrations of the env's id (see :func:`sb3_hgail.demos.load`)
+    :param save_demonstrations: keep the demonstrations in the saved zip (and so in checkpoints); ``False`` keeps
+        only where they came from, the path or env id given as ``demonstrations``, and a loaded model reads them
+        again from there when it learns
     :param latent_dim: size of the sub-task latent c_t (the paper: 1 for the toy cars, 4 for Fetch)
     :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper) or ``"normal"``
     :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward
@@ -88,6 +91,7 @@ class HierGAIL(PPO):
         policy: str | type[ActorCriticPolicy],
         env: GymEnv | str,
         demonstrations: Any = None,
+        save_demonstrations: bool = True,
         latent_dim: int = 1,
         initial_latent: str = "uniform",
         mi_coef: float = 0.1,
@@ -143,9 +147,17 @@ class HierGAIL(PPO):
         self.pretrain_transition_batch_size = pretrain_transition_batch_size
         self.pretrain_kl_coef = pretrain_kl_coef
         self.pretrained = False
-        # On load, the demonstrations come back from the zip instead.
+        self.save_demonstrations = bool(save_demonstrations)
+        self.demonstrations_source = demonstrations_source(demonstrations, env_id)
+        # On load, the demonstrations come back from the zip, or from their source when they were not saved.
         self.expert: ExpertData | None = None
+        self._expert_cache: tuple | None = None
         if _init_setup_model:
+            if not self.save_demonstrations and self.demonstrations_source is None:
+                raise ValueError(
+                    "save_demonstrations=False keeps only where the demonstrations came from, so it needs them given "
+                    "as a path or an env id, not as trajectories in memory"
+                )
             self.expert = expert_data(demonstrations, env_id, self.state_space, self.action_space)
             self._setup_model()
 
@@ -186,6 +198,8 @@ class HierGAIL(PPO):
 
     def _setup_learn(self, total_timesteps: int, *args, **kwargs) -> tuple[int, BaseCallback]:
         total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
+        if self.expert is None:  # loaded from a zip saved without them
+            self.expert = reread_expert_data(self.demonstrations_source, self.state_space, self.action_space)
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
             if vec_normalize is not None and vec_normalize.training:
@@ -197,7 +211,7 @@ class HierGAIL(PPO):
 
     def pretrain(self) -> None:
         """CVAE pre-training: Q as the encoder, the policy as the decoder, then T on the Q-labelled demonstrations."""
-        expert = ExpertData(self._expert_states().cpu().numpy(), self.expert.actions, self.expert.episode_starts)
+        expert = ExpertData(self._expert_tensors()[0].cpu().numpy(), self.expert.actions, self.expert.episode_starts)
         losses = train_cvae(
             self.policy,
             self.posterior,
@@ -276,13 +290,29 @@ class HierGAIL(PPO):
             "weights": weights.weights,
         }
 
-    def _expert_states(self) -> th.Tensor:
-        """Demonstration states, normalised like the agent's when the env is under ``VecNormalize``."""
-        states = self.expert.observations
+    def _expert_tensors(self) -> tuple[th.Tensor, th.Tensor]:
+        """
+        Demonstration states, normalised like the agent's when the env is under ``VecNormalize``, and actions, on the
+        device. Kept between calls and made again only when the demonstrations, the device or the statistics change.
+        """
         vec_normalize = self.get_vec_normalize_env()
+        statistics = None
         if vec_normalize is not None:
-            states = vec_normalize.normalize_obs(states)
-        return th.as_tensor(states, dtype=th.float32, device=self.device)
+            rms = vec_normalize.obs_rms
+            statistics = (rms.mean.tobytes(), rms.var.tobytes(), vec_normalize.norm_obs, vec_normalize.clip_obs)
+        # The cache holds the demonstrations it was made from, so their id cannot be reused by other ones.
+        key = (id(self.expert), str(self.device), statistics)
+        if self._expert_cache is None or self._expert_cache[0] != key:
+            states = (
+                self.expert.observations if vec_normalize is None else vec_normalize.normalize_obs(self.expert.observations)
+            )
+            self._expert_cache = (
+                key,
+                self.expert,
+                th.as_tensor(states, dtype=th.float32, device=self.device),
+                th.as_tensor(self.expert.actions, device=self.device),
+            )
+        return self._expert_cache[2], self._expert_cache[3]
 
     def _minibatches(self, n: int, epochs: int):
         for _ in range(epochs):
@@ -290,8 +320,7 @@ class HierGAIL(PPO):
             yield from order.split(self.aux_batch_size)
 
     def _train_discriminator(self, rollout: dict[str, th.Tensor]) -> None:
-        expert_states = self._expert_states()
-        expert_actions = th.as_tensor(self.expert.actions, dtype=th.float32, device=self.device)
+        expert_states, expert_actions = self._expert_tensors()
         for batch in self._minibatches(len(rollout["states"]), self.disc_epochs):
             expert = th.randint(len(expert_states), (len(batch),), device=self.device)
             stats = discriminator_loss(
@@ -339,9 +368,9 @@ class HierGAIL(PPO):
 
     def _transition_inputs(self) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         """Demonstration states, their labels c_hat_t = mean of Q, and c_hat_{t-1} within each episode."""
-        states = self._expert_states()
+        states, actions = self._expert_tensors()
         with th.no_grad():
-            labels = self.posterior(states, th.as_tensor(self.expert.actions, device=self.device)).mean
+            labels = self.posterior(states, actions).mean
         previous = labels.roll(1, dims=0)
         # The label before an episode's first step is a fresh c_{-1}, never the end of the episode before.
         starts = th.as_tensor(self.expert.episode_starts, device=self.device)
@@ -404,14 +433,19 @@ class HierGAIL(PPO):
         actions, _ = self.policy.predict(np.concatenate([states, latents], axis=1), deterministic=deterministic)
         return (actions[0], latents[0]) if single else (actions, latents)
 
-    # Save and load: the networks, their optimisers, beta and the demonstrations travel in the zip.
+    # Save and load: the networks, their optimisers, beta and the demonstrations (or their source) travel in the zip.
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         modules = ["policy", "transition", "posterior", "discriminator"]
         return [name for module in modules for name in (module, f"{module}.optimizer")], []
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "latent_rng"]
+        return [
+            *super()._excluded_save_params(),
+            "latent_rng",
+            "_expert_cache",
+            *([] if self.save_demonstrations else ["expert"]),
+        ]
 
     @classmethod
     def load(
