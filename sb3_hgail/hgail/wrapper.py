@@ -27,9 +27,9 @@ class TaskTransitionVecEnv(VecEnvWrapper):
     latent distribution. The env reward is hidden from the learner (reported as ``0``, and kept in
     ``info["env_reward"]``): HierGAIL's reward replaces it. Episode returns stay true in ``Monitor``.
 
-    The info of each step also reports what the learner needs of the latent it acted on: ``info["previous_latent"]``,
-    c_{t-1}, fresh at an episode's first step, and ``info["latent_log_prob"]``, log T(c_t | c_{t-1}, s_t) when c_t
-    was drawn, as HierGAIL scores the importance weight of eq. (3) with the T that drew the latent.
+    The info of a step also tells of the latent c_t that the step was taken with: ``info["previous_latent"]`` is
+    c_{t-1} (a fresh c_{-1} at an episode's first step) and ``info["latent_log_prob"]`` is log T(c_t | c_{t-1}, s_t)
+    as T was when it drew c_t, which HierGAIL scores the importance weight of eq. (3) with.
 
     :param venv: the vectorized env (``VecNormalize`` goes inside this wrapper, so the latent is never normalised)
     :param latent_dim: size of the sub-task latent
