@@ -28,6 +28,7 @@ from torch.distributions import Independent, Normal
 from sb3_hgail import HierGAIL, LatentSlotVecEnv
 from sb3_hgail.common.expert import expert_data
 from sb3_hgail.demos import load
+from sb3_hgail.hgail.losses import importance_weights
 from sb3_hgail.hgail.networks import LOG_STD_MIN, Discriminator, Posterior, TaskTransitionModel, marginal
 
 TOY_CAR_STATES = spaces.Box(-1.2, 0.6, (1,), dtype=np.float32)
@@ -406,6 +407,12 @@ def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos)
     log_w = normal_log_pdf(c, 0.0, 0.0) - normal_log_pdf(c, 0.8 * c_previous, -1.0)
     w = np.minimum(len(c) * np.exp(log_w) / np.exp(log_w).sum(), 2.0)
     assert (w == 2.0).any() and (w < 1.0).any(), "the case covers a clipped weight and a small one"
+    # w_t of eq. (3) from log T as the wrapper records it when it draws c_t (T's own log-density there).
+    log_t = model.transition(rollout["previous_latents"], rollout["states"]).log_prob(rollout["latents"])
+    latents = rollout["latents"]
+    weights = importance_weights(marginal(1).log_prob(latents), log_t.detach(), model.max_importance_weight).weights
+    np.testing.assert_allclose(weights.numpy(), w, rtol=1e-5)
+    rollout["weights"] = weights
     expected = reward_d + 0.5 * w * log_q
     np.testing.assert_allclose(model._learned_reward(rollout), expected, rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(reward_d, logit, rtol=1e-6)

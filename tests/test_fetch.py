@@ -114,7 +114,7 @@ def test_hierGAIL_on_fetch_sees_states_normalised_by_the_demonstrations(tmp_path
     expert_states = np.concatenate([t.obs[:-1] for t in demos])
     np.testing.assert_allclose(normalizer.mean, expert_states.mean(axis=0), rtol=1e-4, atol=1e-6)
     # D, Q and T read the demonstrations on the same scale as the agent's states.
-    np.testing.assert_allclose(model._expert_states().numpy(), normalizer(expert_states), atol=1e-6)
+    np.testing.assert_allclose(model._expert_tensors()[0].numpy(), normalizer(expert_states), atol=1e-6)
     states = model.rollout_buffer.observations.reshape(-1, 32)[:, :28]
     seen = normalizer(np.concatenate(raw.seen))
     nearest = np.abs(states[:, None, :] - seen[None, :, :]).max(axis=2).min(axis=1)

@@ -17,7 +17,6 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import maybe_make_env
-from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback, EventCallback
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
@@ -26,7 +25,7 @@ from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tens
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
-from sb3_hgail.common.expert import ExpertData, env_id_of, expert_data
+from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
 from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.common.validation import Range, check_hyperparameters, check_layer_sizes
 from sb3_hgail.hgail.losses import (
@@ -38,9 +37,11 @@ from sb3_hgail.hgail.losses import (
     update_beta,
 )
 from sb3_hgail.hgail.networks import Discriminator, Posterior, TaskTransitionModel, initial_latents, marginal
+from sb3_hgail.hgail.rollout import LatentRolloutBuffer, LatentRolloutCallback
 from sb3_hgail.hgail.wrapper import LatentSlotVecEnv, TaskTransitionVecEnv
 
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
+POSTERIOR_WEIGHTINGS = ("none", "importance")
 
 POSITIVE, NON_NEGATIVE = Range(0, open_low=True), Range(0)
 AT_LEAST_ONE, COUNT = Range(1, integer=True), Range(0, integer=True)
@@ -81,6 +82,9 @@ class HierGAIL(PPO):
     :param env: the environment to learn from (an id registered with gymnasium, an env or a VecEnv)
     :param demonstrations: a path, an env id or imitation trajectories; ``None`` takes the bundled
         demonstrations of the env's id (see :func:`sb3_hgail.demos.load`)
+    :param save_demonstrations: keep the demonstrations in the saved zip (and so in checkpoints); ``False`` keeps
+        only where they came from, the path or env id given as ``demonstrations``, and a loaded model reads them
+        again from there when it learns
     :param latent_dim: size of the sub-task latent c_t (the paper: 1 for the toy cars, 4 for Fetch)
     :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper) or ``"normal"``
     :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward
@@ -89,6 +93,8 @@ class HierGAIL(PPO):
     :param beta_init: initial value of the dual variable beta
     :param beta_lr: alpha_beta of eq. (7), the dual variable's step size
     :param max_importance_weight: clip of the self-normalised importance weights w_t of eq. (3)
+    :param posterior_weighting: how Q's log-likelihood is weighted over the rollout: ``"importance"`` by w_t, as
+        the L_I of eq. (3)-(4) that Q maximises, or ``"none"``, a plain mean
     :param disc_lr: learning rate of the discriminator D
     :param posterior_lr: learning rate of the posterior Q
     :param transition_lr: learning rate of the task transition model T
@@ -117,6 +123,7 @@ class HierGAIL(PPO):
         policy: str | type[ActorCriticPolicy],
         env: GymEnv | str,
         demonstrations: Any = None,
+        save_demonstrations: bool = True,
         latent_dim: int = 1,
         initial_latent: str = "uniform",
         mi_coef: float = 0.1,
@@ -124,6 +131,7 @@ class HierGAIL(PPO):
         beta_init: float = 0.0,
         beta_lr: float = 0.01,
         max_importance_weight: float = 10.0,
+        posterior_weighting: str = "none",
         disc_lr: float = 3e-4,
         posterior_lr: float = 1e-3,
         transition_lr: float = 1e-3,
@@ -150,12 +158,22 @@ class HierGAIL(PPO):
         env_id = env_id_of(env)
         if env is not None and not isinstance(env, TaskTransitionVecEnv):
             env = self.wrap_latent_env(env, self.latent_dim, initial_latent, kwargs.get("verbose", 0))
+        buffer_class = kwargs.get("rollout_buffer_class") or LatentRolloutBuffer
+        if not issubclass(buffer_class, LatentRolloutBuffer):
+            raise ValueError(f"rollout_buffer_class must be a subclass of LatentRolloutBuffer, got {buffer_class.__name__}")
+        kwargs["rollout_buffer_class"] = buffer_class
+        kwargs["rollout_buffer_kwargs"] = {**(kwargs.get("rollout_buffer_kwargs") or {}), "latent_dim": self.latent_dim}
         super().__init__(policy, env, _init_setup_model=False, **kwargs)
         self.mi_coef = mi_coef
         self.kl_limit = kl_limit
         self.beta = beta_init
         self.beta_lr = beta_lr
         self.max_importance_weight = max_importance_weight
+        if posterior_weighting not in POSTERIOR_WEIGHTINGS:
+            raise ValueError(
+                f"posterior_weighting={posterior_weighting!r} is not supported; expected one of {POSTERIOR_WEIGHTINGS}"
+            )
+        self.posterior_weighting = posterior_weighting
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
         self.aux_batch_size, self.transition_batch_size = aux_batch_size, transition_batch_size
@@ -165,10 +183,18 @@ class HierGAIL(PPO):
         self.pretrain_kl_coef = pretrain_kl_coef
         self.normalize_states = normalize_states
         self.pretrained = False
-        # On load, the demonstrations and their statistics come back from the zip instead.
+        self.save_demonstrations = bool(save_demonstrations)
+        self.demonstrations_source = demonstrations_source(demonstrations, env_id)
+        # On load, the demonstrations come back from the zip, or from their source when they were not saved.
         self.expert: ExpertData | None = None
+        self._expert_cache: tuple | None = None
         self.state_normalizer: StateNormalizer | None = None
         if _init_setup_model:
+            if not self.save_demonstrations and self.demonstrations_source is None:
+                raise ValueError(
+                    "save_demonstrations=False keeps only where the demonstrations came from, so it needs them given "
+                    "as a path or an env id, not as trajectories in memory"
+                )
             self.expert = expert_data(demonstrations, env_id, self.state_space, self.action_space)
             if normalize_states:
                 self.state_normalizer = StateNormalizer.from_states(self.expert.observations)
@@ -213,6 +239,8 @@ class HierGAIL(PPO):
 
     def _setup_learn(self, total_timesteps: int, *args, **kwargs) -> tuple[int, BaseCallback]:
         total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
+        if self.expert is None:  # loaded from a zip saved without them
+            self.expert = reread_expert_data(self.demonstrations_source, self.state_space, self.action_space)
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
             if vec_normalize is not None and vec_normalize.training:
@@ -224,7 +252,7 @@ class HierGAIL(PPO):
 
     def pretrain(self) -> None:
         """CVAE pre-training: Q as the encoder, the policy as the decoder, then T on the Q-labelled demonstrations."""
-        expert = ExpertData(self._expert_states().cpu().numpy(), self.expert.actions, self.expert.episode_starts)
+        expert = ExpertData(self._expert_tensors()[0].cpu().numpy(), self.expert.actions, self.expert.episode_starts)
         losses = train_cvae(
             self.policy,
             self.posterior,
@@ -255,10 +283,18 @@ class HierGAIL(PPO):
 
     # Phase 1: D, Q and the learned reward, between the rollout and the PPO update.
 
+    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
+        # An EvalCallback's env lines up with the training env's wrappers (see LatentSlotVecEnv).
+        for eval_callback in _eval_callbacks(callback):
+            eval_callback.eval_env = _eval_env_slot(eval_callback.eval_env)
+        # Around the user's callback, so that it hears of the rollout's end once the learned reward is in the buffer.
+        callback = LatentRolloutCallback(super()._init_callback(callback, progress_bar))
+        callback.init_callback(self)
+        return callback
+
     def collect_rollouts(
-        self, env: VecEnv, callback: BaseCallback, rollout_buffer: RolloutBuffer, n_rollout_steps: int
+        self, env: VecEnv, callback: LatentRolloutCallback, rollout_buffer: LatentRolloutBuffer, n_rollout_steps: int
     ) -> bool:
-        self.env.previous_latents_history.clear()
         if not super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps):
             return False
         rollout = self._rollout_data(rollout_buffer)
@@ -269,35 +305,61 @@ class HierGAIL(PPO):
         with th.no_grad():
             last_values = self.policy.predict_values(obs_as_tensor(self._last_obs, self.device))
         rollout_buffer.compute_returns_and_advantage(last_values, self._last_episode_starts)
+        callback.rollout_end()
         return True
 
-    def _rollout_data(self, rollout_buffer: RolloutBuffer) -> dict[str, th.Tensor]:
-        """States, actions (clipped as the env received them), latents and previous latents of the rollout."""
+    def _rollout_data(self, rollout_buffer: LatentRolloutBuffer) -> dict[str, th.Tensor]:
+        """
+        States, actions (clipped as the env received them), latents, previous latents and the importance weights
+        w_t of eq. (3) of the rollout, scored with the log T of each latent when it was drawn.
+        """
         observations = rollout_buffer.observations.reshape(-1, self.observation_space.shape[0])
         actions = rollout_buffer.actions.reshape(len(observations), -1)
         if isinstance(self.action_space, spaces.Box):
             actions = np.clip(actions, self.action_space.low, self.action_space.high)
-        history = self.env.previous_latents_history
-        if len(history) != rollout_buffer.buffer_size:
-            raise RuntimeError(f"the wrapper saw {len(history)} steps in a rollout of {rollout_buffer.buffer_size}")
-        previous = np.stack(history)
         as_tensor = lambda x: th.as_tensor(x, dtype=th.float32, device=self.device)  # noqa: E731
+        latents = as_tensor(observations[:, -self.latent_dim :])
+        weights = importance_weights(
+            marginal(self.latent_dim, self.device).log_prob(latents),
+            as_tensor(rollout_buffer.latent_log_probs.reshape(-1)),
+            self.max_importance_weight,
+        )
+        self.logger.record("train/importance_weight_mean", weights.weights.mean().item())
+        self.logger.record("train/importance_weight_max", weights.max_raw.item())
+        self.logger.record("train/importance_weight_clipped_share", weights.clipped_share.item())
         return {
             "states": as_tensor(observations[:, : -self.latent_dim]),
-            "latents": as_tensor(observations[:, -self.latent_dim :]),
+            "latents": latents,
             "actions": as_tensor(actions),
-            "previous_latents": as_tensor(previous.reshape(-1, self.latent_dim)),
+            "previous_latents": as_tensor(rollout_buffer.previous_latents.reshape(-1, self.latent_dim)),
+            "weights": weights.weights,
         }
 
-    def _expert_states(self) -> th.Tensor:
-        """Demonstration states, normalised as the agent's are (``VecNormalize``, then ``normalize_states``)."""
-        states = self.expert.observations
+    def _expert_tensors(self) -> tuple[th.Tensor, th.Tensor]:
+        """
+        Demonstration states, normalised as the agent's are (``VecNormalize``, then ``normalize_states``), and actions,
+        on the device. Kept between calls and made again only when the demonstrations, the device or the statistics change.
+        """
         vec_normalize = self.get_vec_normalize_env()
+        statistics = None
         if vec_normalize is not None:
-            states = vec_normalize.normalize_obs(states)
-        if self.state_normalizer is not None:
-            states = self.state_normalizer(states)
-        return th.as_tensor(states, dtype=th.float32, device=self.device)
+            rms = vec_normalize.obs_rms
+            statistics = (rms.mean.tobytes(), rms.var.tobytes(), vec_normalize.norm_obs, vec_normalize.clip_obs)
+        # The cache holds the demonstrations it was made from, so their id cannot be reused by other ones.
+        key = (id(self.expert), str(self.device), statistics)
+        if self._expert_cache is None or self._expert_cache[0] != key:
+            states = (
+                self.expert.observations if vec_normalize is None else vec_normalize.normalize_obs(self.expert.observations)
+            )
+            if self.state_normalizer is not None:  # fixed for the run, so it needs no place in the key
+                states = self.state_normalizer(states)
+            self._expert_cache = (
+                key,
+                self.expert,
+                th.as_tensor(states, dtype=th.float32, device=self.device),
+                th.as_tensor(self.expert.actions, device=self.device),
+            )
+        return self._expert_cache[2], self._expert_cache[3]
 
     def _minibatches(self, n: int, epochs: int):
         for _ in range(epochs):
@@ -305,8 +367,7 @@ class HierGAIL(PPO):
             yield from order.split(self.aux_batch_size)
 
     def _train_discriminator(self, rollout: dict[str, th.Tensor]) -> None:
-        expert_states = self._expert_states()
-        expert_actions = th.as_tensor(self.expert.actions, dtype=th.float32, device=self.device)
+        expert_states, expert_actions = self._expert_tensors()
         for batch in self._minibatches(len(rollout["states"]), self.disc_epochs):
             expert = th.randint(len(expert_states), (len(batch),), device=self.device)
             stats = discriminator_loss(
@@ -321,9 +382,12 @@ class HierGAIL(PPO):
         self.logger.record("train/disc_acc_gen", stats.acc_gen.item())
 
     def _train_posterior(self, rollout: dict[str, th.Tensor]) -> None:
+        weighted = self.posterior_weighting == "importance"
         for batch in self._minibatches(len(rollout["states"]), self.posterior_epochs):
             loss = posterior_loss(
-                self.posterior(rollout["states"][batch], rollout["actions"][batch]), rollout["latents"][batch]
+                self.posterior(rollout["states"][batch], rollout["actions"][batch]),
+                rollout["latents"][batch],
+                rollout["weights"][batch] if weighted else None,
             )
             self.posterior.optimizer.zero_grad()
             loss.backward()
@@ -336,19 +400,11 @@ class HierGAIL(PPO):
         """r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t), eq. (3)-(4)."""
         states, actions, latents = rollout["states"], rollout["actions"], rollout["latents"]
         reward_d = discriminator_reward(self.discriminator(states, actions))
-        log_q = self.posterior(states, actions).log_prob(latents)
-        log_t = self.transition(rollout["previous_latents"], states).log_prob(latents)
-        weights = importance_weights(
-            marginal(self.latent_dim, self.device).log_prob(latents), log_t, self.max_importance_weight
-        )
-        reward_mi = weights.weights * log_q
+        reward_mi = rollout["weights"] * self.posterior(states, actions).log_prob(latents)
         reward = reward_d + self.mi_coef * reward_mi
         self.logger.record("rollout/learned_reward_mean", reward.mean().item())
         self.logger.record("rollout/disc_reward_mean", reward_d.mean().item())
         self.logger.record("rollout/mi_reward_mean", reward_mi.mean().item())
-        self.logger.record("train/importance_weight_mean", weights.weights.mean().item())
-        self.logger.record("train/importance_weight_max", weights.max_raw.item())
-        self.logger.record("train/importance_weight_clipped_share", weights.clipped_share.item())
         return reward.cpu().numpy()
 
     # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.
@@ -359,9 +415,9 @@ class HierGAIL(PPO):
 
     def _transition_inputs(self) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         """Demonstration states, their labels c_hat_t = mean of Q, and c_hat_{t-1} within each episode."""
-        states = self._expert_states()
+        states, actions = self._expert_tensors()
         with th.no_grad():
-            labels = self.posterior(states, th.as_tensor(self.expert.actions, device=self.device)).mean
+            labels = self.posterior(states, actions).mean
         previous = labels.roll(1, dims=0)
         # The label before an episode's first step is a fresh c_{-1}, never the end of the episode before.
         starts = th.as_tensor(self.expert.episode_starts, device=self.device)
@@ -476,21 +532,19 @@ class HierGAIL(PPO):
             raise ValueError("state holds NaN or infinite latents")
         return previous.reshape(n, self.latent_dim)
 
-    # Callbacks: an EvalCallback's env lines up with the training env's wrappers.
-
-    def _init_callback(self, callback: MaybeCallback, progress_bar: bool = False) -> BaseCallback:
-        for eval_callback in _eval_callbacks(callback):
-            eval_callback.eval_env = _eval_env_slot(eval_callback.eval_env)
-        return super()._init_callback(callback, progress_bar)
-
-    # Save and load: the networks, their optimisers, beta and the demonstrations travel in the zip.
+    # Save and load: the networks, their optimisers, beta and the demonstrations (or their source) travel in the zip.
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         modules = ["policy", "transition", "posterior", "discriminator"]
         return [name for module in modules for name in (module, f"{module}.optimizer")], []
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "latent_rng"]
+        return [
+            *super()._excluded_save_params(),
+            "latent_rng",
+            "_expert_cache",
+            *([] if self.save_demonstrations else ["expert"]),
+        ]
 
     @classmethod
     def load(
