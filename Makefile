@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test test-slow lint format demos benchmark clean
+.PHONY: install demo test test-slow lint format demos benchmark benchmark-fetch clean
 
 install: $(STAMP)
 
@@ -55,4 +55,20 @@ benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 5e5 --tag=-500k
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k
+	$(MAKE) benchmark-fetch
 	$(PY) -m sb3_hgail.results_table results
+
+# FetchPickAndPlace, one (method, seed) run at a time, each with its own results file in results/runs/. HierGAIL and
+# PPO checkpoint to results/checkpoints/ and the same command resumes them; spread the runs over machines as
+# docs/benchmarks.md shows, then merge.
+FETCH_RUN := $(PY) -m sb3_hgail.benchmark run --task FetchPickAndPlaceFlat-v1
+benchmark-fetch: $(STAMP)
+	for seed in 0 1 2; do \
+	  $(FETCH_RUN) --method hgail --seed $$seed --checkpoint-every 51200 --hyperparams '{"save_demonstrations": false}' && \
+	  $(FETCH_RUN) --method ppo --seed $$seed --checkpoint-every 51200 && \
+	  $(FETCH_RUN) --method gail --seed $$seed --hyperparams '{"gail_bc_epochs": 50}' && \
+	  $(FETCH_RUN) --method bc --seed $$seed && \
+	  $(FETCH_RUN) --method cvae --seed $$seed && \
+	  $(FETCH_RUN) --method cvae_t2m --seed $$seed || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task FetchPickAndPlaceFlat-v1
