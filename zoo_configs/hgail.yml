@@ -84,8 +84,8 @@ FetchPickAndPlaceFlat-v1:
   pretrain_epochs: 50
   pretrain_kl_coef: 0.1
   posterior_weighting: "none"
-  # Gentler PPO steps than the toy cars': they fine-tune a pre-trained policy that already succeeds (0.92 before the
-  # first rollout). Exploratory runs (kl_limit 2): after 61k steps, 0.82 with these, 0.63 with learning_rate 3e-5.
+  # Gentler PPO steps than the toy cars': they fine-tune a pre-trained policy that already succeeds (the cvae_t2m
+  # rows of docs/benchmarks.md); in exploratory runs the toy cars' settings lost more of that success early on.
   learning_rate: !!float 1e-4
   clip_range: 0.1
   policy_kwargs: "dict(net_arch=[256, 256])"
