@@ -7,8 +7,10 @@ from typing import Any
 
 import yaml
 
-# Found from the package (an editable install or a checkout).
-DEFAULT_CONFIG = Path(__file__).resolve().parent.parent.parent / "zoo_configs" / "hgail.yml"
+from sb3_hgail.common.paths import data_path
+
+# The repository's zoo_configs/hgail.yml in a checkout or an editable install; the copy in the package in a wheel.
+DEFAULT_CONFIG = data_path("zoo_configs") / "hgail.yml"
 
 # rl-zoo's own keys of an entry; the others are constructor arguments of the algorithm.
 ZOO_ONLY_KEYS = (

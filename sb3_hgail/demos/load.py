@@ -14,7 +14,7 @@ from gymnasium import spaces
 from imitation.data import serialize
 from imitation.data.types import Trajectory, TrajectoryWithRew
 
-import sb3_hgail
+from sb3_hgail.common.paths import data_path
 
 # The env ids whose demonstrations ship in the repository's demos/ folder.
 BUNDLED_ENV_IDS = ("MountainToyCar-v1", "MountainToyCarContinuous-v1", "FetchPickAndPlaceFlat-v1")
@@ -26,9 +26,12 @@ logger = logging.getLogger(__name__)
 
 
 def bundled_demos_root() -> Path:
-    """The folder of bundled demonstrations: ``$SB3_HGAIL_DEMOS`` if set, else ``demos/`` at the repository root."""
+    """
+    The folder of bundled demonstrations: ``$SB3_HGAIL_DEMOS`` if set, else ``demos/`` at the repository root
+    (a checkout or an editable install), or its copy inside the package (an install from a wheel).
+    """
     override = os.environ.get(DEMOS_ENV_VAR)
-    return Path(override) if override else Path(sb3_hgail.__file__).resolve().parent.parent / "demos"
+    return Path(override) if override else data_path("demos")
 
 
 def bundled_demos_path(env_id: str) -> Path:
