@@ -1,7 +1,9 @@
 """
 ``python -m sb3_hgail.demos``: make the bundled demonstrations, or look at demonstrations.
 
-With no arguments it regenerates every bundled file from scratch (experts included) in ``demos/``.
+With no arguments it regenerates every bundled file from scratch (experts included) in ``demos/`` of the checkout
+(or in ``$SB3_HGAIL_DEMOS``). An install from a wheel reads its bundled demonstrations from inside the package,
+which is no place to write: there ``make`` needs ``--out``.
 """
 
 from __future__ import annotations
@@ -16,8 +18,9 @@ from pathlib import Path
 
 import torch
 
+from sb3_hgail.common.paths import is_installed_data
 from sb3_hgail.demos.experts import ALGOS, SCRIPTED
-from sb3_hgail.demos.load import BUNDLED_ENV_IDS, bundled_demos_root, load
+from sb3_hgail.demos.load import BUNDLED_ENV_IDS, DEMOS_ENV_VAR, bundled_demos_root, load
 from sb3_hgail.demos.pipeline import make_demonstrations
 from sb3_hgail.demos.summary import plot_demonstrations, summarize
 
@@ -64,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
     make.add_argument("--max-attempts", type=int, help="most episodes to record (default: 3 x --episodes)")
     make.add_argument("--seed", type=int, default=0, help="training seed; episode i is reset with seed + i (default: 0)")
     make.add_argument("--eval-episodes", type=int, default=100, help="expert evaluation episodes (default: 100)")
-    make.add_argument("--out", type=Path, help=f"output folder (default: {bundled_demos_root()})")
+    make.add_argument("--out", type=Path, help=f"output folder (default: {default_out() or 'none, required here'})")
     make.add_argument("--no-progress", action="store_true", help="hide the progress bars")
     inspect = commands.add_parser("inspect", help="print a summary of demonstrations and plot them to a PNG")
     inspect.add_argument(
@@ -76,14 +79,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def default_out() -> Path | None:
+    """The bundled folder, where ``make`` writes by default; ``None`` when that is the installed package's copy."""
+    root = bundled_demos_root()
+    return None if is_installed_data(root) else root
+
+
 def run_make(args: argparse.Namespace, command: str) -> None:
     envs = args.envs or list(BUNDLED_ENV_IDS)
     if args.expert and len(envs) != 1:
         parser_error(f"--expert needs exactly one --env, got {envs}")
+    out = args.out or default_out()
+    if out is None:
+        parser_error(
+            f"the bundled demonstrations are those installed with the package ({bundled_demos_root()}), "
+            "which are not to be written over: pass --out DIR (e.g. --out demos), "
+            f"and load them with sb3_hgail.demos.load(DIR/ENV_ID) or by setting ${DEMOS_ENV_VAR}=DIR"
+        )
     for env_id in envs:
         folder = make_demonstrations(
             env_id,
-            args.out or bundled_demos_root(),
+            out,
             expert_path=args.expert,
             algo=args.algo,
             n_timesteps=args.timesteps,
