@@ -59,3 +59,8 @@ def toy_car_demos():
 @pytest.fixture(scope="session")
 def toy_car_continuous_demos():
     return rule_demonstrations("MountainToyCarContinuous-v1", 8)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Run the wheel test (minutes, mostly pip) first, so that under ``pytest -n 2`` the other worker runs the rest."""
+    items.sort(key=lambda item: item.get_closest_marker("wheel") is None)

@@ -11,6 +11,8 @@ from imitation.data.types import Trajectory, TrajectoryWithRew
 from imitation.util import logger as imit_logger
 
 import sb3_hgail
+from sb3_hgail.common import paths
+from sb3_hgail.common.config import DEFAULT_CONFIG
 from sb3_hgail.demos import (
     BUNDLED_ENV_IDS,
     bundled_demos_path,
@@ -181,6 +183,28 @@ def test_bundled_folder_can_be_moved_with_an_environment_variable(recording, tmp
     assert load("MountainToyCar-v1") == recording.trajectories
     with pytest.raises(FileNotFoundError, match="bundled demonstrations of MountainToyCarContinuous-v1 are missing"):
         load("MountainToyCarContinuous-v1")
+
+
+def test_a_checkout_reads_the_data_folders_at_the_top_level(monkeypatch):
+    monkeypatch.delenv(DEMOS_ENV_VAR, raising=False)
+    repo_root = Path(sb3_hgail.__file__).resolve().parent.parent
+    assert bundled_demos_path("MountainToyCar-v1") == repo_root / "demos" / "MountainToyCar-v1"
+    assert DEFAULT_CONFIG == repo_root / "zoo_configs" / "hgail.yml" and DEFAULT_CONFIG.is_file()
+    # Only a built wheel has copies inside the package (tests/test_wheel.py); a checkout or editable install has none.
+    assert not paths.INSTALLED_DATA_DIR.exists()
+
+
+def test_making_demos_needs_out_when_the_bundled_folder_is_inside_an_installed_package(tmp_path, monkeypatch, capsys):
+    monkeypatch.delenv(DEMOS_ENV_VAR, raising=False)
+    monkeypatch.setattr(paths, "INSTALLED_DATA_DIR", tmp_path / "_data")
+    (tmp_path / "_data" / "demos").mkdir(parents=True)
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--env", "MountainToyCar-v1", "--episodes", "1"])
+    assert exit_info.value.code == 2 and "pass --out DIR" in capsys.readouterr().err
+    assert not any((tmp_path / "_data" / "demos").iterdir())
+    # $SB3_HGAIL_DEMOS names a folder of one's own, which is written to as before.
+    monkeypatch.setenv(DEMOS_ENV_VAR, str(tmp_path / "mine"))
+    assert bundled_demos_path("MountainToyCar-v1") == tmp_path / "mine" / "MountainToyCar-v1"
 
 
 @pytest.mark.parametrize("env_id", list(FULL_STATE_TWINS))  # Fetch's scripted demonstrations: tests/test_fetch.py
