@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test test-slow lint format demos benchmark clean
+.PHONY: install demo test test-slow lint format demos wheel benchmark clean
 
 install: $(STAMP)
 
@@ -40,8 +40,12 @@ format: $(STAMP)
 demos: $(STAMP)
 	$(PY) -m sb3_hgail.demos
 
+# dist/sb3_hgail-<version>-py3-none-any.whl, with demos/ and zoo_configs/ inside (see README, "From a wheel").
+wheel: $(STAMP)
+	$(PY) -m pip wheel --no-deps -w dist .
+
 clean:
-	rm -rf $(VENV) *.egg-info .pytest_cache .ruff_cache
+	rm -rf $(VENV) *.egg-info .pytest_cache .ruff_cache build dist
 
 # The committed results in results/ were made by these commands (about 1.5 hours on 2 cores; see docs/benchmarks.md).
 benchmark: $(STAMP)
