@@ -115,7 +115,7 @@ def test_toy_car_entries_keep_the_measured_values():
 
 def test_tasks_without_bundled_demos_name_a_demonstrations_path_and_the_docs_say_so():
     docs = (DEFAULT_CONFIG.parent.parent / "docs" / "zoo.md").read_text()
-    for task in TASKS[2:]:
+    for task in TASKS[3:]:
         path = config_entries()[task]["demonstrations"]
         assert path == f"demos/{task}" and f"`{path}`" in docs
 
@@ -129,14 +129,23 @@ def test_rl_zoo_builds_hgail_from_the_toy_car_entries(tmp_path, task):
     model.env.close()
 
 
-@pytest.mark.parametrize("task", TASKS[2:])
+@pytest.mark.parametrize("task", TASKS[3:])
 def test_rl_zoo_reads_the_other_entries_and_asks_for_their_demonstrations(tmp_path, monkeypatch, task):
     monkeypatch.chdir(tmp_path)
     manager = experiment_manager(task, tmp_path)
     with pytest.raises(FileNotFoundError, match=f"demos/{task}"):
         manager.setup_experiment()
     assert [type(c) for c in manager.callbacks] == [LatentImageCallback, HParamCallback]
-    assert manager.normalize is (task != "FetchPickAndPlaceFlat-v1")
+    assert manager.normalize
+
+
+def test_rl_zoo_builds_hgail_on_fetch_from_its_bundled_demonstrations(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    model, saved = experiment_manager("FetchPickAndPlaceFlat-v1", tmp_path).setup_experiment()
+    assert isinstance(model, HierGAIL) and model.latent_dim == 4 and model.information_limit == 8.0
+    assert model.state_normalizer is not None and len(model.expert.observations) == 10_000
+    assert saved["n_timesteps"] == 1.2e6
+    model.env.close()
 
 
 # Registration into rl-zoo3.
