@@ -25,6 +25,10 @@ class BufferAtRolloutEnd(BaseCallback):
     def __init__(self):
         super().__init__()
         self.seen: list[dict[str, np.ndarray]] = []
+        self.inits = 0
+
+    def _init_callback(self) -> None:
+        self.inits += 1
 
     def _on_step(self) -> bool:
         return True
@@ -65,6 +69,7 @@ def test_callbacks_see_the_learned_reward_and_its_advantages(toy_car_demos):
     recorder = BufferAtRolloutEnd()
     model.learn(128, callback=[recorder])
     assert recorder.n_calls == 128, "on_step reaches the user's callback"
+    assert recorder.inits == 1, "initialised once, as SB3 does"
     assert len(recorder.seen) == len(trained) == 2
     for seen, used in zip(recorder.seen, trained, strict=True):
         assert np.abs(used["rewards"]).min() > 0, "PPO trains on the learned reward"

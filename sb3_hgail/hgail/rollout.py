@@ -64,11 +64,14 @@ class LatentRolloutCallback(CallbackList):
     advantages in the buffer; HierGAIL calls :meth:`rollout_end` once they are there, so that a callback sees what
     PPO will train on.
 
-    :param callback: the callback made by SB3 from the one given to ``learn``
+    :param callback: the callback made and initialised by SB3's ``_init_callback`` from the one given to ``learn``
     """
 
     def __init__(self, callback: BaseCallback):
         super().__init__([callback])
+
+    def _init_callback(self) -> None:
+        pass  # the callback inside is initialised already; a second time would repeat its checks and warnings
 
     def _on_step(self) -> bool:
         # SB3 calls on_step between env.step and rollout_buffer.add, so this is the row that add() fills next.
