@@ -2,7 +2,7 @@
 The package metadata is in setup.cfg. This file adds one build step: a built package (a wheel) carries copies of
 the repository's top-level ``demos/`` and ``zoo_configs/`` as ``sb3_hgail/_data/demos`` and
 ``sb3_hgail/_data/zoo_configs``, every file under them, so that an install from a wheel finds its bundled
-demonstrations and config (``sb3_hgail/common/paths.py``). An editable install reads them from the checkout.
+demonstrations and config (``sb3_hgail/paths.py``). An editable install reads them from the checkout.
 """
 
 import shutil
@@ -12,7 +12,7 @@ from setuptools import setup
 from setuptools.command.build_py import build_py
 
 ROOT = Path(__file__).resolve().parent
-# Kept in step with sb3_hgail.common.paths.DATA_FOLDERS (setup.py does not import the package).
+# Kept in step with sb3_hgail.paths.DATA_FOLDERS (setup.py does not import the package).
 DATA_FOLDERS = ("demos", "zoo_configs")
 DATA_TARGET = Path("sb3_hgail", "_data")
 

@@ -59,6 +59,8 @@ def train_method(method: str, task: str, env: VecEnv, seed: int, timesteps: int,
         return model
     if method in ("bc", "gail"):
         epochs = bc_epochs if method == "bc" else gail_bc_epochs
+        if method == "bc" and epochs < 1:
+            raise ValueError(f"bc_epochs must be an integer >= 1 for BC, got {epochs!r}")
         return _train_imitation(method, task, env, seed, timesteps, epochs, hyperparameters)
     raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
 

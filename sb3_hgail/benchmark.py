@@ -262,6 +262,9 @@ def write_figures(report: dict[str, Any], stem: Path) -> list[Path]:
     paths = [stem.with_name(stem.name + "-curves.png")]
     plot_curves(report, paths[0])
     for rank, r in best_and_median(report["runs"]).items():
+        if not Path(r["model"]).is_file():  # models are not committed: a merge elsewhere has the numbers, not the plots
+            print(f"no latent plot of the {rank} HierGAIL run: its model {r['model']} is not here")
+            continue
         paths.append(stem.with_name(f"{stem.name}-latent-{rank}.png"))
         plot_latent(HierGAIL.load(r["model"]), report["task"], paths[-1], seed=20_000 + r["seed"])
     return paths

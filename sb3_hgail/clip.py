@@ -16,27 +16,6 @@ from typing import Any
 import numpy as np
 
 
-def record_episode(model: Any, env_id: str, seed: int = 0, size: int = 320) -> dict[str, Any]:
-    """Run one deterministic episode with ``model.predict``; returns its frames, latents, phases and outcome."""
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    import gymnasium as gym
-
-    env = gym.make(env_id, render_mode="rgb_array", width=size, height=size)
-    obs, info = env.reset(seed=seed)
-    frames, latents, phases = [env.render()], [], []
-    state, start, done = None, np.ones(1, dtype=bool), False
-    while not done:
-        action, state = model.predict(obs, state=state, episode_start=start, deterministic=True)
-        start = np.zeros(1, dtype=bool)
-        latents.append(np.asarray(state).ravel())
-        obs, _, terminated, truncated, info = env.step(action)
-        phases.append(info.get("phase", -1))
-        frames.append(env.render())
-        done = terminated or truncated
-    env.close()
-    return {"frames": frames, "latents": np.array(latents), "phases": np.array(phases), "info": info}
-
-
 def write_clip(model: Any, env_id: str, path: str | Path, seed: int = 0, fps: int = 10) -> dict[str, Any]:
     """Write the GIF of one episode: the rendered scene on the left, the latent up to that step on the right."""
     import matplotlib
@@ -46,15 +25,17 @@ def write_clip(model: Any, env_id: str, path: str | Path, seed: int = 0, fps: in
     from PIL import Image
 
     from sb3_hgail.envs.fetch import PHASES
+    from sb3_hgail.plot_latent import latent_episode
 
-    episode = record_episode(model, env_id, seed)
-    latents, steps = episode["latents"], np.arange(len(episode["latents"]))
+    os.environ.setdefault("MUJOCO_GL", "egl")  # read when the first offscreen context is made
+    episode = latent_episode(model, env_id, seed, frame_size=320)
+    latents, steps = episode["latent"], np.arange(len(episode["latent"]))
     images = []
     for t, frame in enumerate(episode["frames"][1:]):
         fig, (scene, plot) = plt.subplots(1, 2, figsize=(8, 3.6), gridspec_kw={"width_ratios": [1, 1.3]})
         scene.imshow(frame)
         scene.axis("off")
-        phase = int(episode["phases"][t])
+        phase = int(episode["phase"][t]) if np.isfinite(episode["phase"][t]) else -1
         scene.set_title(f"step {t + 1}, phase: {PHASES[phase] if 0 <= phase < len(PHASES) else '?'}", fontsize=9)
         plot.plot(steps[: t + 1], latents[: t + 1])
         plot.set_xlim(0, len(steps))
@@ -80,8 +61,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     episode = write_clip(HierGAIL.load(args.model), args.env, args.out, args.seed)
-    success = bool(episode["info"].get("is_success_standard", episode["info"].get("is_success", False)))
-    print(f"wrote {args.out}: {len(episode['latents'])} steps, success {success}")
+    print(f"wrote {args.out}: {len(episode['latent'])} steps, success {bool(episode['success_standard'])}")
 
 
 if __name__ == "__main__":

@@ -14,10 +14,17 @@ import gymnasium as gym
 import numpy as np
 
 
-def latent_episode(model: Any, env_id: str, seed: int = 0, deterministic: bool = True) -> dict[str, np.ndarray]:
-    """Run one episode with ``model.predict`` and record states, latents, actions and the env's info."""
-    env = gym.make(env_id)
+def latent_episode(
+    model: Any, env_id: str, seed: int = 0, deterministic: bool = True, frame_size: int | None = None
+) -> dict[str, np.ndarray]:
+    """
+    Run one episode with ``model.predict`` and record states, latents, actions and the env's info; with
+    ``frame_size``, also the rendered frames (``rgb_array``, square, before each step and after the last).
+    """
+    render = {} if frame_size is None else {"render_mode": "rgb_array", "width": frame_size, "height": frame_size}
+    env = gym.make(env_id, **render)
     obs, info = env.reset(seed=seed)
+    frames = [] if frame_size is None else [env.render()]
     record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": [], "phase": []}
     state, start, done = None, np.ones(1, dtype=bool), False
     while not done:
@@ -29,9 +36,15 @@ def latent_episode(model: Any, env_id: str, seed: int = 0, deterministic: bool =
         obs, _, terminated, truncated, info = env.step(action)
         record["pushing_right"].append(info.get("pushing_right", np.nan))
         record["phase"].append(info.get("phase", np.nan))
+        if frame_size is not None:
+            frames.append(env.render())
         done = terminated or truncated
+    env.close()
     episode = {key: np.array(value, dtype=float) for key, value in record.items()}
     episode["success"] = np.array(bool(info.get("is_success", False)))
+    episode["success_standard"] = np.array(bool(info.get("is_success_standard", info.get("is_success", False))))
+    if frame_size is not None:
+        episode["frames"] = np.array(frames)
     return episode
 
 

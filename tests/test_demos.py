@@ -11,7 +11,7 @@ from imitation.data.types import Trajectory, TrajectoryWithRew
 from imitation.util import logger as imit_logger
 
 import sb3_hgail
-from sb3_hgail.common import paths
+from sb3_hgail import paths
 from sb3_hgail.common.config import DEFAULT_CONFIG
 from sb3_hgail.demos import (
     BUNDLED_ENV_IDS,

@@ -89,6 +89,8 @@ class RawObservations(VecEnvWrapper):
     def step_wait(self):
         obs, rewards, dones, infos = self.venv.step_wait()
         self.seen.append(obs.copy())
+        self.terminal = getattr(self, "terminal", [])
+        self.terminal += [info["terminal_observation"].copy() for info in infos if "terminal_observation" in info]
         return obs, rewards, dones, infos
 
 
@@ -183,23 +185,62 @@ def tiny_fetch_model():
 
 def test_latent_plot_and_phase_scores_of_a_fetch_episode(tiny_fetch_model, tmp_path):
     from sb3_hgail.benchmark import subtasks
-    from sb3_hgail.plot_latent import plot_latent
+    from sb3_hgail.common.subtasks import phase_scores
+    from sb3_hgail.plot_latent import latent_episode, plot_latent
 
     episode = plot_latent(tiny_fetch_model, FETCH, tmp_path / "latent.png")
     assert episode["latent"].shape == (50, 4) and set(np.unique(episode["phase"])) <= set(range(len(PHASES)))
     assert (tmp_path / "latent.png").stat().st_size > 10_000
     scores = subtasks(tiny_fetch_model, FETCH, 2, seed=0)["subtasks"]
-    assert 0.0 <= scores["nmi"] <= 1.0 and 0.25 <= scores["cluster_accuracy"] <= 1.0
+    assert set(scores) == {"cluster_accuracy", "nmi", "switches_per_episode", "true_switches_per_episode"}
+    episodes = [latent_episode(tiny_fetch_model, FETCH, seed) for seed in (0, 1)]  # the same deterministic episodes
+    assert scores == phase_scores(episodes, len(PHASES))
 
 
-def test_clip_renders_an_episode_offscreen_with_its_latent(tiny_fetch_model, tmp_path):
+def test_clip_renders_an_episode_offscreen_with_its_latent(tiny_fetch_model, tmp_path, monkeypatch):
     from PIL import Image
 
     from sb3_hgail.clip import write_clip
+
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    try:
+        env = gym.make(FETCH, render_mode="rgb_array", width=32, height=32)
+        env.reset(seed=0)
+        env.render()
+        env.close()
+    except Exception as error:  # no EGL on this machine (Debian: libegl1 and libegl-mesa0)
+        pytest.skip(f"MuJoCo cannot render offscreen here: {error!r}")
 
     episode = write_clip(tiny_fetch_model, FETCH, tmp_path / "clip.gif")
     with Image.open(tmp_path / "clip.gif") as gif:
         assert gif.n_frames == 50 and gif.size[0] > gif.size[1]
         frame = np.asarray(gif.convert("RGB"))
     assert frame.std() > 10, "a rendered scene, not a blank frame"
-    assert len(episode["frames"]) == 51 and episode["latents"].shape == (50, 4)
+    assert len(episode["frames"]) == 51 and episode["latent"].shape == (50, 4)
+
+
+def test_normalize_states_refuses_vecnormalize_and_normalises_the_terminal_observation():
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from sb3_hgail import TaskTransitionVecEnv
+    from sb3_hgail.hgail.networks import TaskTransitionModel
+
+    demos = load(FETCH)[:2]
+    with pytest.raises(ValueError, match="VecNormalize"):
+        HierGAIL("MlpPolicy", VecNormalize(make_vec_env(FETCH, n_envs=1)), demonstrations=demos, latent_dim=4,
+                 normalize_states=True)  # fmt: skip
+    raw = RawObservations(DummyVecEnv([lambda: gym.wrappers.TimeLimit(gym.make(FETCH).unwrapped, 3)]))
+    env = TaskTransitionVecEnv(raw, latent_dim=4)
+    env.transition = TaskTransitionModel(28, 4, [8])
+    env.normalizer = StateNormalizer.from_states(np.concatenate([t.obs for t in demos]))
+    env.seed(0)
+    env.reset()
+    for _ in range(3):
+        env.step_async(np.zeros((1, 4), dtype=np.float32))
+        _, _, dones, infos = env.step_wait()
+    assert dones[0]
+    terminal = infos[0]["terminal_observation"]
+    # The terminal state, as raw as the env returned it, standardised like every other state (and its latent after it).
+    raw_terminal = raw.terminal[-1]
+    np.testing.assert_allclose(terminal[:28], env.normalizer(raw_terminal), atol=1e-6)
+    assert terminal.shape == (32,)

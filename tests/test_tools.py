@@ -69,6 +69,26 @@ def test_learning_curve_averages_the_monitored_episodes_of_each_span(tmp_path):
     assert curve["success_rate"] == [0.5, 1.0, 1.0, None]
 
 
+def test_learning_curve_stitches_the_parts_of_a_resumed_run_and_drops_replayed_episodes(tmp_path):
+    from stable_baselines3.common.monitor import ResultsWriter
+
+    # The first process checkpointed at 200 steps and was killed after an episode ending at 300; the second resumed.
+    first = ResultsWriter(str(tmp_path / "monitor-0" / "0"), {"t_start": 0.0}, extra_keys=("is_success",))
+    for r, t, success in [(-100, 1, 0), (-100, 2, 1), (-100, 3, 1)]:
+        first.write_row({"r": r, "l": -r, "t": t, "is_success": success})
+    second = ResultsWriter(str(tmp_path / "monitor-1" / "0"), {"t_start": 0.0}, extra_keys=("is_success",))
+    for r, t, success in [(-150, 1, 0), (-250, 2, 1)]:
+        second.write_row({"r": r, "l": -r, "t": t, "is_success": success})
+    parts = [
+        {"monitor_dir": "monitor-0", "from_timesteps": 0, "until_timesteps": 200},
+        {"monitor_dir": "monitor-1", "from_timesteps": 200, "until_timesteps": 600},
+    ]
+    curve = learning_curve(str(tmp_path), timesteps=600, n_points=3, parts=parts)
+    # Episodes end at 100, 200 (kept), 300 (replayed after the checkpoint: dropped), then 200 + 150 and 200 + 400.
+    assert curve["return_mean"] == [-100.0, -150.0, -250.0]
+    assert curve["success_rate"] == [0.5, 0.0, 1.0]
+
+
 def test_best_and_median_rank_by_success_then_return():
     runs = [{"method": "hgail", "seed": s, "success_rate": x, "return_mean": r} for s, x, r in
             [(0, 1.0, -110), (1, 0.5, -90), (2, 1.0, -100), (3, 0.0, -400)]]  # fmt: skip

@@ -7,7 +7,7 @@ from typing import Any
 
 import yaml
 
-from sb3_hgail.common.paths import data_path
+from sb3_hgail.paths import data_path
 
 # The repository's zoo_configs/hgail.yml in a checkout or an editable install; the copy in the package in a wheel.
 DEFAULT_CONFIG = data_path("zoo_configs") / "hgail.yml"

@@ -18,11 +18,11 @@ from pathlib import Path
 
 import torch
 
-from sb3_hgail.common.paths import is_installed_data
 from sb3_hgail.demos.experts import ALGOS, SCRIPTED
 from sb3_hgail.demos.load import BUNDLED_ENV_IDS, DEMOS_ENV_VAR, bundled_demos_root, load
 from sb3_hgail.demos.pipeline import make_demonstrations
 from sb3_hgail.demos.summary import plot_demonstrations, summarize
+from sb3_hgail.paths import is_installed_data
 
 COMMANDS = ("make", "inspect")
 

@@ -14,7 +14,7 @@ from gymnasium import spaces
 from imitation.data import serialize
 from imitation.data.types import Trajectory, TrajectoryWithRew
 
-from sb3_hgail.common.paths import data_path
+from sb3_hgail.paths import data_path
 
 # The env ids whose demonstrations ship in the repository's demos/ folder.
 BUNDLED_ENV_IDS = ("MountainToyCar-v1", "MountainToyCarContinuous-v1", "FetchPickAndPlaceFlat-v1")

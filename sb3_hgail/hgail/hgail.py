@@ -222,8 +222,17 @@ class HierGAIL(PPO):
         self.posterior.optimizer = th.optim.Adam(self.posterior.parameters(), lr=self.posterior_lr)
         self.discriminator.optimizer = th.optim.Adam(self.discriminator.parameters(), lr=self.disc_lr)
         if self.env is not None:
-            self.env.transition = self.transition
-            self.env.normalizer = self.state_normalizer
+            self._attach(self.env)
+
+    def _attach(self, env: TaskTransitionVecEnv) -> None:
+        """Give the wrapper T and the state normaliser, which must not stack on VecNormalize's (fitted on raw states)."""
+        if self.state_normalizer is not None and self.get_vec_normalize_env() is not None:
+            raise ValueError(
+                "normalize_states=True standardises the raw states with the demonstrations' statistics; the env is also "
+                "under VecNormalize, which would normalise them first: use one of the two"
+            )
+        env.transition = self.transition
+        env.normalizer = self.state_normalizer
 
     def set_random_seed(self, seed: int | None = None) -> None:
         super().set_random_seed(seed)
@@ -233,8 +242,7 @@ class HierGAIL(PPO):
         if not isinstance(env, TaskTransitionVecEnv):
             env = self.wrap_latent_env(env, self.latent_dim, self.initial_latent, self.verbose)
         super().set_env(env, force_reset)
-        env.transition = self.transition
-        env.normalizer = self.state_normalizer
+        self._attach(env)
         env.seed(self.seed)
 
     def _setup_learn(self, total_timesteps: int, *args, **kwargs) -> tuple[int, BaseCallback]:

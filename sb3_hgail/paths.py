@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-PACKAGE_DIR = Path(__file__).resolve().parent.parent
+PACKAGE_DIR = Path(__file__).resolve().parent
 # What a built wheel carries: sb3_hgail/_data/demos and sb3_hgail/_data/zoo_configs.
 INSTALLED_DATA_DIR = PACKAGE_DIR / "_data"
 # The repository root, when the package is imported from a checkout (or an editable install of one).
