@@ -4,7 +4,7 @@
 #
 # Keys other than rl-zoo's own (n_timesteps, policy, n_envs, normalize, env_wrapper, callback, ...) go to
 # HierGAIL's constructor. `demonstrations: null` takes the demonstrations bundled for the env id (the two toy
-# cars only); every other entry names a folder written by imitation.data.serialize.save (docs/demos.md),
+# cars and Fetch); the MuJoCo entries name a folder written by imitation.data.serialize.save (docs/demos.md),
 # relative to the directory the command runs from. No demonstrations ship for those tasks: make or bring
 # them first, or point the entry elsewhere with `-params demonstrations:"'/path/to/demos'"`. See docs/zoo.md.
 MountainToyCar-v1:
