@@ -30,6 +30,14 @@ PAPER = {
         "cvae": (-32.65, 0.83, 0.00),
         "cvae_t2m": (90.48, 9.70, 0.98),
     },
+    # Success at the paper's 0.1 threshold.
+    "FetchPickAndPlaceFlat-v1": {
+        "gail": (-6.33, 6.14, 0.77),
+        "bc": (-10.56, 6.40, 0.29),
+        "hgail": (-3.13, 1.68, 0.98),
+        "cvae": (-11.07, 6.01, 0.24),
+        "cvae_t2m": (-10.53, 7.37, 0.31),
+    },
 }
 NAMES = {"hgail": "HierGAIL", "ppo": "PPO (env reward)", "bc": "BC", "gail": "GAIL", "cvae": "CVAE", "cvae_t2m": "CVAE+T2M"}
 
