@@ -13,7 +13,7 @@ $(STAMP): setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e '.[tests,zoo]'
+	$(PY) -m pip install --quiet -e '.[tests,zoo,minari]'
 	# imitation 1.0.1 pins gymnasium~=0.29 and stable-baselines3~=2.2; see README, "Why imitation is installed without its pins".
 	$(PY) -m pip install --quiet --no-deps imitation==1.0.1
 	touch $(STAMP)

@@ -12,9 +12,12 @@ evaluation envs up with HierGAIL's training env (see there).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import time
 from collections.abc import Callable, Sequence
 from typing import Any
+from unittest import mock
 
 import optuna
 import rl_zoo3
@@ -23,6 +26,7 @@ import rl_zoo3.exp_manager
 import rl_zoo3.hyperparams_opt
 import rl_zoo3.train
 import rl_zoo3.utils
+import sqlalchemy.exc
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecEnv
 
@@ -31,6 +35,8 @@ from sb3_hgail.common.config import DEFAULT_CONFIG
 from sb3_hgail.hgail import HierGAIL, LatentSlotVecEnv
 
 ALGO_NAME = "hgail"
+HEARTBEAT_ENV_VAR = "SB3_HGAIL_HEARTBEAT_INTERVAL"
+DEFAULT_HEARTBEAT_INTERVAL = 60
 # Where rl-zoo3's train writes runs by default, which its enjoy does not look in by default.
 DEFAULT_LOG_FOLDER = "logs"
 
@@ -102,6 +108,35 @@ class LatentExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         if eval_env and is_latent_algo(self.algo):
             env = LatentSlotVecEnv(env)
         return env
+
+    def hyperparameters_optimization(self) -> None:
+        """
+        rl-zoo3's, with a database ``--storage`` opened with optuna's heartbeat: each worker marks its running trial
+        alive every ``$SB3_HGAIL_HEARTBEAT_INTERVAL`` seconds (default 60), and a trial not marked for twice that
+        long, whose worker was killed, is set to FAIL by the next worker to start a trial on the study.
+        """
+        if self.storage is None or "://" not in self.storage:  # in memory, or a journal file
+            return super().hyperparameters_optimization()
+        storage = database_storage(self.storage, int(os.environ.get(HEARTBEAT_ENV_VAR, DEFAULT_HEARTBEAT_INTERVAL)))
+        create_study = optuna.create_study
+        # rl-zoo3 hands its --storage string to optuna.create_study; hand it the storage object instead.
+        with mock.patch.object(optuna, "create_study", lambda **kwargs: create_study(**{**kwargs, "storage": storage})):
+            super().hyperparameters_optimization()
+
+
+def database_storage(url: str, heartbeat_interval: int, attempts: int = 10) -> optuna.storages.RDBStorage:
+    """
+    optuna's storage on the database at ``url``, with a heartbeat. Workers started together on a new database all
+    create optuna's tables; all but one fail on a duplicate, and find the tables made when they try again.
+    """
+    for attempt in range(attempts):
+        try:
+            return optuna.storages.RDBStorage(url, heartbeat_interval=heartbeat_interval, grace_period=2 * heartbeat_interval)
+        except sqlalchemy.exc.IntegrityError:
+            if attempt == attempts - 1:
+                raise
+            time.sleep(1.0)
+    raise AssertionError("unreachable")
 
 
 def _option(argv: Sequence[str], *names: str) -> str | None:

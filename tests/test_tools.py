@@ -1,6 +1,7 @@
 """The benchmark's results writer, the latent plot and the config loader."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -169,6 +170,25 @@ def test_single_runs_write_their_own_files_and_merge_into_the_grid_results(tmp_p
     (tmp_path / "runs" / "MountainToyCar-v1-hgail-seed1.json").write_text(json.dumps(other))
     with pytest.raises(ValueError, match="not the task, budget or evaluation"):
         benchmark_main(["merge", "--task", "MountainToyCar-v1", "--out", str(tmp_path)])
+
+
+@pytest.mark.parametrize("task", ["MountainToyCar-v1", "MountainToyCarContinuous-v1"])
+def test_the_committed_grid_runs_merge_into_the_committed_table(task, tmp_path):
+    """The per-run path gives back the table the grid command wrote: its runs as unit files, merged."""
+    from sb3_hgail.benchmark import unit_path
+    from sb3_hgail.results_table import rows
+
+    committed = json.loads((Path(__file__).parents[1] / "results" / f"{task}.json").read_text())
+    for r in committed["runs"]:
+        unit = {**r, "command": committed["command"], "versions": committed["versions"]}
+        unit_path(tmp_path, task, "", r["method"], r["seed"]).parent.mkdir(exist_ok=True)
+        unit_path(tmp_path, task, "", r["method"], r["seed"]).write_text(json.dumps(unit))
+    benchmark_main(["merge", "--task", task, "--out", str(tmp_path)])
+    merged = json.loads((tmp_path / f"{task}.json").read_text())
+    assert merged["summary"] == committed["summary"]
+    assert [{k: v for k, v in r.items() if k != "versions"} for r in merged["runs"]] == committed["runs"]
+    merged["file"] = committed["file"] = f"{task}.json"
+    assert rows([merged]) == rows([committed])
 
 
 def test_phase_scores_match_clusters_to_phases():

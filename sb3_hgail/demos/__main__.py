@@ -1,5 +1,5 @@
 """
-``python -m sb3_hgail.demos``: make the bundled demonstrations, or look at demonstrations.
+``python -m sb3_hgail.demos``: make the bundled demonstrations, look at demonstrations, or export them to Minari.
 
 With no arguments it regenerates every bundled file from scratch (experts included) in ``demos/`` of the checkout
 (or in ``$SB3_HGAIL_DEMOS``). An install from a wheel reads its bundled demonstrations from inside the package,
@@ -20,11 +20,12 @@ import torch
 
 from sb3_hgail.demos.experts import ALGOS, SCRIPTED
 from sb3_hgail.demos.load import BUNDLED_ENV_IDS, DEMOS_ENV_VAR, bundled_demos_root, load
+from sb3_hgail.demos.minari_io import DEFAULT_DATA_FORMAT, default_dataset_id, export_bundled
 from sb3_hgail.demos.pipeline import make_demonstrations
 from sb3_hgail.demos.summary import plot_demonstrations, summarize
 from sb3_hgail.paths import is_installed_data
 
-COMMANDS = ("make", "inspect")
+COMMANDS = ("make", "inspect", "export-minari")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -76,6 +77,12 @@ def build_parser() -> argparse.ArgumentParser:
     inspect.add_argument("--env", help="env id to check the folders against")
     inspect.add_argument("--plot", type=Path, default=Path("demos-inspection.png"), help="PNG to write (default: %(default)s)")
     inspect.add_argument("--episodes", type=int, default=5, help="episodes to list and trace (default: 5)")
+    export = commands.add_parser(
+        "export-minari", help="write bundled demonstrations as local Minari datasets, sub-task infos kept"
+    )
+    export.add_argument("envs", nargs="*", metavar="ENV_ID", help=f"default: {', '.join(BUNDLED_ENV_IDS)}")
+    export.add_argument("--dataset-id", help=f"the Minari id to write (one env only; default: {default_dataset_id('ENV_ID')})")
+    export.add_argument("--data-format", choices=("hdf5", "arrow"), default=DEFAULT_DATA_FORMAT, help="default: %(default)s")
     return parser
 
 
@@ -130,6 +137,18 @@ def run_inspect(args: argparse.Namespace) -> None:
     print(f"plot written to {args.plot}")
 
 
+def run_export(args: argparse.Namespace) -> None:
+    envs = args.envs or list(BUNDLED_ENV_IDS)
+    if args.dataset_id and len(envs) != 1:
+        parser_error(f"--dataset-id needs exactly one env, got {envs}")
+    for env_id in envs:
+        try:
+            dataset = export_bundled(env_id, args.dataset_id, args.data_format)
+        except ValueError as error:  # an existing dataset of that id, which Minari never overwrites
+            sys.exit(f"error: {error} (`minari delete ID` removes one)")
+        print(f"{env_id}: {dataset.total_episodes} episodes, {dataset.total_steps} steps -> Minari dataset {dataset.id}")
+
+
 def parser_error(message: str) -> None:
     build_parser().error(message)
 
@@ -146,6 +165,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = build_parser().parse_args(argv)
     if args.command == "inspect":
         run_inspect(args)
+    elif args.command == "export-minari":
+        run_export(args)
     else:
         run_make(args, command)
 

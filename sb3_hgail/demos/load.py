@@ -7,6 +7,7 @@ import logging
 import os
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -14,6 +15,7 @@ from gymnasium import spaces
 from imitation.data import serialize
 from imitation.data.types import Trajectory, TrajectoryWithRew
 
+from sb3_hgail.demos.minari_io import from_minari, is_local_dataset_id, is_minari_dataset, load_local_dataset
 from sb3_hgail.paths import data_path
 
 # The env ids whose demonstrations ship in the repository's demos/ folder.
@@ -48,7 +50,7 @@ def available_bundled_env_ids() -> list[str]:
 
 
 def load(
-    source: str | os.PathLike | Sequence[Trajectory] | None = None,
+    source: str | os.PathLike | Sequence[Trajectory] | Any | None = None,
     env_id: str | None = None,
     *,
     observation_space: spaces.Space | None = None,
@@ -62,7 +64,8 @@ def load(
     logged warning, as SB3 clips an agent's actions before the env sees them.
 
     :param source: ``None`` or an env id (the bundled demonstrations of that env), a folder saved with
-        ``imitation.data.serialize.save``, or a sequence of imitation ``Trajectory`` objects
+        ``imitation.data.serialize.save``, a sequence of imitation ``Trajectory`` objects, or a Minari dataset:
+        a ``minari.MinariDataset`` or the id of one in Minari's local folder (see :mod:`sb3_hgail.demos.minari_io`)
     :param env_id: the env the demonstrations are for; its spaces are checked unless given below.
         Defaults to ``source`` when that is an env id.
     :param observation_space: the observation space to check against (overrides ``env_id``'s)
@@ -78,12 +81,19 @@ def load(
             )
         env_id = env_id or source_env_id
         trajectories, where = _read_bundled(source_env_id)
+    elif is_minari_dataset(source):
+        trajectories, where = from_minari(source), f"Minari dataset {source.id}"
+    elif isinstance(source, str) and not os.path.exists(source) and is_local_dataset_id(source):
+        trajectories, where = from_minari(load_local_dataset(source)), f"Minari dataset {source}"
     elif isinstance(source, str | os.PathLike):
         trajectories, where = _read_folder(Path(source)), f"the demonstrations in {source}"
     elif isinstance(source, Sequence):
         trajectories, where = list(source), "the given list"
     else:
-        raise ValueError(f"cannot load demonstrations from a {type(source).__name__}; pass a path, an env id or trajectories")
+        raise ValueError(
+            f"cannot load demonstrations from a {type(source).__name__}; "
+            "pass a path, an env id, trajectories or a Minari dataset"
+        )
     if env_id is not None and (observation_space is None or action_space is None):
         env = gym.make(env_id)
         observation_space = env.observation_space if observation_space is None else observation_space
@@ -148,7 +158,7 @@ def _read_folder(path: Path) -> list[Trajectory]:
     """Read what ``imitation.data.serialize.save`` wrote, materialised as plain arrays, with errors that name ``path``."""
     if not path.exists():
         # A bare name is more likely a mistyped env id than a missing folder.
-        hint = "" if len(path.parts) > 1 else " (nor is it a registered env id)"
+        hint = " (nor a local Minari dataset id)" if len(path.parts) > 1 else " (nor a registered env id)"
         raise FileNotFoundError(f"no demonstrations at {path}: no such file or folder{hint}")
     if path.is_file() and path.stat().st_size == 0:
         raise ValueError(

@@ -38,12 +38,15 @@ def register_envs() -> None:
         if env_id not in gym.registry:
             gym.register(
                 env_id,
-                entry_point=MountainToyCarEnv,
+                # Entry points as strings, so that the env spec serialises (Minari datasets store it as JSON).
+                entry_point="sb3_hgail.envs.toy_car:MountainToyCarEnv",
                 max_episode_steps=TOY_CAR_MAX_STEPS,
                 kwargs={"continuous": continuous, "observe": observe},
             )
     if "FetchPickAndPlaceFlat-v1" not in gym.registry:
-        gym.register("FetchPickAndPlaceFlat-v1", entry_point=make_fetch_pick_and_place, max_episode_steps=50)
+        gym.register(
+            "FetchPickAndPlaceFlat-v1", entry_point="sb3_hgail.envs.fetch:make_fetch_pick_and_place", max_episode_steps=50
+        )
 
 
 __all__ = [
