@@ -27,7 +27,7 @@ from sb3_hgail.demos import (
     zoo_hyperparams,
 )
 from sb3_hgail.demos.__main__ import main
-from sb3_hgail.demos.experts import sha256_file
+from sb3_hgail.demos.experts import ZOO_ENV_IDS, sha256_file
 from sb3_hgail.demos.load import DEMOS_ENV_VAR
 from sb3_hgail.demos.manifest import write_manifest
 from sb3_hgail.envs import FULL_STATE_TWINS, position_only
@@ -106,7 +106,10 @@ def test_train_expert_uses_rl_zoo_hyperparameters():
     assert sac.kwargs["policy_kwargs"] == {"log_std_init": -3.67, "net_arch": [64, 64], "use_expln": True}
     assert sac.n_timesteps == 50_000 and "n_timesteps" not in sac.kwargs
     ppo = zoo_hyperparams("ppo", "MountainCar-v0")
-    assert ppo.n_envs == 16 and "normalize" in ppo.dropped and "normalize" not in ppo.kwargs
+    assert ppo.n_envs == 16 and ppo.normalize == {"gamma": 0.99} and "normalize" not in ppo.kwargs
+    # The -v5 MuJoCo tasks take the zoo's -v4 entries, VecNormalize with the entry's gamma as rl-zoo adds it.
+    hopper = zoo_hyperparams("ppo", ZOO_ENV_IDS["Hopper-v5"])
+    assert hopper.normalize == {"gamma": 0.999} and hopper.kwargs["n_steps"] == 512 and hopper.n_timesteps == 1_000_000
 
 
 @pytest.mark.parametrize(

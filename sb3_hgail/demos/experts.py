@@ -6,7 +6,7 @@ import copy
 import hashlib
 import json
 import os
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +18,7 @@ from stable_baselines3 import A2C, DQN, PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.vec_env import VecNormalize
 
 import sb3_hgail  # noqa: F401  (registers the toy cars with gymnasium)
 from sb3_hgail.demos.scripted import GAIN, HOVER, PickAndPlaceController
@@ -40,6 +41,10 @@ ZOO_ENV_IDS = {
     "MountainToyCarFullState-v1": "MountainCar-v0",
     "MountainToyCarContinuousFullState-v1": "MountainCarContinuous-v0",
     "FetchPickAndPlace-v4": "FetchPickAndPlace-v1",
+    # The zoo keys its MuJoCo entries -v4; the -v5 tasks have the same dynamics, observations and rewards.
+    "HalfCheetah-v5": "HalfCheetah-v4",
+    "Walker2d-v5": "Walker2d-v4",
+    "Hopper-v5": "Hopper-v4",
 }
 # Where an SB3 expert trains when that is not where it acts: rl-zoo trains Fetch with HER on the goal env (sparse
 # reward, Dict observations); the expert then acts on the flat task through ``FlatGoalExpert``.
@@ -51,6 +56,10 @@ DEFAULT_EXPERT_ALGOS = {
     "MountainToyCarContinuous-v1": "sac",
     # An SB3 expert for Fetch takes 10 to 35 hours on a 2-core CPU (docs/demos.md); the scripted controller none.
     "FetchPickAndPlaceFlat-v1": "scripted",
+    # The primitive tasks (the paper's Table 2): the zoo's tuned PPO, which runs at CPU speed (docs/demos.md).
+    "HalfCheetah-v5": "ppo",
+    "Walker2d-v5": "ppo",
+    "Hopper-v5": "ppo",
 }
 SCRIPTED = "scripted"
 
@@ -77,7 +86,8 @@ class ZooHyperparams:
     :param n_timesteps: the zoo's training budget
     :param n_envs: the number of parallel envs the zoo trains with
     :param kwargs: the algorithm's constructor arguments (``policy_kwargs`` evaluated, schedules built)
-    :param dropped: zoo keys not applied, with the reason
+    :param normalize: ``VecNormalize``'s arguments where the entry trains under it (rl-zoo's ``normalize``, with the
+        entry's ``gamma`` as rl-zoo adds it), else ``None``
     """
 
     algo: str
@@ -88,7 +98,7 @@ class ZooHyperparams:
     n_timesteps: int
     n_envs: int
     kwargs: dict[str, Any]
-    dropped: dict[str, str] = field(default_factory=dict)
+    normalize: dict[str, Any] | None = None
 
 
 def zoo_hyperparams(algo: str, zoo_env_id: str) -> ZooHyperparams:
@@ -130,10 +140,6 @@ def zoo_hyperparams(algo: str, zoo_env_id: str) -> ZooHyperparams:
     for key in ("learning_rate", "clip_range", "clip_range_vf"):
         if isinstance(kwargs.get(key), str) and kwargs[key].startswith("lin_"):
             kwargs[key] = linear_schedule(float(kwargs[key][len("lin_") :]))
-    dropped = {}
-    if raw.get("normalize"):
-        # A VecNormalize expert would need its statistics at every replay; the toy cars' observations are already O(1).
-        dropped["normalize"] = "VecNormalize is not used, so the expert replays on the plain env"
     return ZooHyperparams(
         algo=algo,
         zoo_env_id=zoo_env_id,
@@ -143,8 +149,21 @@ def zoo_hyperparams(algo: str, zoo_env_id: str) -> ZooHyperparams:
         n_timesteps=int(raw["n_timesteps"]),
         n_envs=int(raw.get("n_envs", 1)),
         kwargs=kwargs,
-        dropped=dropped,
+        normalize=_normalize_kwargs(raw),
     )
+
+
+def _normalize_kwargs(entry: dict[str, Any]) -> dict[str, Any] | None:
+    """``VecNormalize``'s arguments for a zoo entry, as rl-zoo's experiment manager reads its ``normalize`` key."""
+    normalize = entry.get("normalize", False)
+    if isinstance(normalize, str):
+        normalize = eval(normalize, {"dict": dict})
+    if normalize is False:
+        return None
+    kwargs = dict(normalize) if isinstance(normalize, dict) else {}
+    if "gamma" in entry:
+        kwargs["gamma"] = entry["gamma"]
+    return kwargs
 
 
 @dataclass
@@ -158,7 +177,8 @@ class ExpertEvaluation:
     :param mean_return: mean episode return
     :param std_return: standard deviation of the episode return
     :param mean_length: mean episode length
-    :param success_rate: share of episodes whose last step has ``info["is_success"]``
+    :param success_rate: share of episodes whose last step has ``info["is_success"]``; ``None`` where the env
+        reports no success (the MuJoCo tasks)
     :param success_rate_standard: the same for ``info["is_success_standard"]`` (Fetch's 0.05), where the env has it
     """
 
@@ -168,7 +188,7 @@ class ExpertEvaluation:
     mean_return: float
     std_return: float
     mean_length: float
-    success_rate: float
+    success_rate: float | None
     success_rate_standard: float | None = None
 
 
@@ -203,18 +223,46 @@ class FlatGoalExpert:
         return self.predict(observation, state, episode_start)
 
 
+class NormalizedExpert:
+    """
+    An SB3 expert trained under ``VecNormalize``, acting on the plain env: each observation is normalised with the
+    statistics it was trained with, frozen, so that what it sees (and is recorded) is the env's raw observation.
+    Deterministic; usable by ``evaluate_policy`` and imitation's rollout, as ``FlatGoalExpert``.
+
+    :param model: an SB3 model whose env is a ``VecNormalize`` (``model.get_vec_normalize_env()``)
+    """
+
+    def __init__(self, model: BaseAlgorithm):
+        self.model = model
+        self.vec_normalize = model.get_vec_normalize_env()
+        if self.vec_normalize is None:
+            raise ValueError("NormalizedExpert needs a model trained (or loaded) with its VecNormalize statistics")
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        return self.model.predict(self.vec_normalize.normalize_obs(observation), state, episode_start, deterministic=True)
+
+    def __call__(self, observation, state, episode_start):
+        return self.predict(observation, state, episode_start)
+
+
 def acting_expert(model: Any, env_id: str) -> Any:
-    """``model`` as it acts on ``env_id``: wrapped in ``FlatGoalExpert`` when it was trained on the goal env."""
+    """
+    ``model`` as it acts on ``env_id``: wrapped in ``FlatGoalExpert`` when it was trained on the goal env, in
+    ``NormalizedExpert`` when it was trained under ``VecNormalize``.
+    """
     if isinstance(getattr(model, "observation_space", None), gym.spaces.Dict) and env_id in TRAINING_ENV_IDS:
         return FlatGoalExpert(model)
+    if isinstance(model, BaseAlgorithm) and model.get_vec_normalize_env() is not None:
+        return NormalizedExpert(model)
     return model
 
 
-def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, seed: int = 0) -> ExpertEvaluation:
+def evaluate_expert(expert: Any, env_id: str, n_episodes: int = 100, seed: int = 0) -> ExpertEvaluation:
     """
-    Evaluate ``expert`` deterministically on ``env_id`` (use the expert env, e.g. the full-state twin).
+    Evaluate ``expert`` deterministically on ``env_id`` (use the expert env, e.g. the full-state twin), on the
+    env's raw observations (a ``VecNormalize`` expert through ``NormalizedExpert``).
 
-    :param expert: an SB3 model
+    :param expert: an SB3 model, or anything with SB3's ``predict``
     :param env_id: the env it acts in
     :param n_episodes: the number of evaluation episodes
     :param seed: the seed of the evaluation env (episodes continue its random stream)
@@ -225,11 +273,13 @@ def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, s
     standard: list[bool] = []
 
     def note_success(locals_: dict[str, Any], _globals: dict[str, Any]) -> None:
-        if locals_["done"]:
-            successes.append(bool(locals_["info"].get("is_success", False)))
+        if locals_["done"] and "is_success" in locals_["info"]:
+            successes.append(bool(locals_["info"]["is_success"]))
             if "is_success_standard" in locals_["info"]:
                 standard.append(bool(locals_["info"]["is_success_standard"]))
 
+    if isinstance(expert, BaseAlgorithm) and expert.get_vec_normalize_env() is not None:
+        expert = NormalizedExpert(expert)
     returns, lengths = evaluate_policy(
         expert, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True, callback=note_success
     )
@@ -241,7 +291,7 @@ def evaluate_expert(expert: BaseAlgorithm, env_id: str, n_episodes: int = 100, s
         mean_return=float(np.mean(returns)),
         std_return=float(np.std(returns)),
         mean_length=float(np.mean(lengths)),
-        success_rate=float(np.mean(successes)),
+        success_rate=float(np.mean(successes)) if successes else None,
         success_rate_standard=float(np.mean(standard)) if standard else None,
     )
 
@@ -255,7 +305,7 @@ class ExpertInfo:
     :param env_id: the env it was trained on
     :param seed: the training seed
     :param timesteps: environment steps of training
-    :param hyperparameters: the zoo entry used, its source and what was dropped or changed
+    :param hyperparameters: the zoo entry used, its source and what was changed
     :param evaluation: its deterministic evaluation, once made
     """
 
@@ -316,13 +366,16 @@ def train_expert(
     kwargs = {**copy.deepcopy(zoo.kwargs), **(overrides or {})}
     model = _resume(ALGOS[algo], checkpoint_dir, venv) if checkpoint_dir else None
     if model is None:
+        venv = venv if zoo.normalize is None else VecNormalize(venv, **zoo.normalize)
         model = ALGOS[algo](zoo.policy, venv, seed=seed, verbose=verbose, **kwargs)
     callback = None
     if checkpoint_dir:
         from stable_baselines3.common.callbacks import CheckpointCallback
 
         every = max(1, checkpoint_every // zoo.n_envs)
-        callback = CheckpointCallback(every, str(checkpoint_dir), CHECKPOINT_PREFIX, save_replay_buffer=True)
+        callback = CheckpointCallback(
+            every, str(checkpoint_dir), CHECKPOINT_PREFIX, save_replay_buffer=True, save_vecnormalize=True
+        )
     remaining = budget - model.num_timesteps
     if remaining > 0:
         model.learn(remaining, callback=callback, reset_num_timesteps=model.num_timesteps == 0, progress_bar=progress_bar)
@@ -332,7 +385,7 @@ def train_expert(
         "zoo_entry": zoo.raw,
         "zoo_n_timesteps": zoo.n_timesteps,
         "n_timesteps": budget,
-        "dropped": zoo.dropped,
+        "normalize": zoo.normalize,
         "policy": zoo.policy,
         "n_envs": zoo.n_envs,
         "overrides": {key: _json_safe(value) for key, value in (overrides or {}).items()},
@@ -345,11 +398,14 @@ CHECKPOINT_PREFIX = "expert"
 
 
 def _resume(algo_class: type[BaseAlgorithm], checkpoint_dir: str | os.PathLike, venv: Any) -> BaseAlgorithm | None:
-    """The newest checkpoint in ``checkpoint_dir`` with its replay buffer, or None if there is none yet."""
+    """The newest checkpoint in ``checkpoint_dir`` with its replay buffer and VecNormalize, or None if there is none."""
     folder = Path(checkpoint_dir)
     steps = sorted(int(p.stem.split("_")[-2]) for p in folder.glob(f"{CHECKPOINT_PREFIX}_*_steps.zip"))
     if not steps:
         return None
+    statistics = folder / f"{CHECKPOINT_PREFIX}_vecnormalize_{steps[-1]}_steps.pkl"
+    if statistics.is_file():
+        venv = VecNormalize.load(str(statistics), venv)
     model = algo_class.load(folder / f"{CHECKPOINT_PREFIX}_{steps[-1]}_steps.zip", env=venv, device="cpu")
     buffer = folder / f"{CHECKPOINT_PREFIX}_replay_buffer_{steps[-1]}_steps.pkl"
     if buffer.is_file():
@@ -395,13 +451,17 @@ def expert_file_name(env_id: str, algo: str) -> str:
 
 def save_expert(model: BaseAlgorithm, info: ExpertInfo, path: str | os.PathLike) -> Path:
     """
-    Save ``model`` as an SB3 zip and its provenance beside it as ``<path without .zip>.json``.
+    Save ``model`` as an SB3 zip and its provenance beside it as ``<path without .zip>.json``; an expert trained
+    under ``VecNormalize`` also gets its statistics, ``<path without .zip>-vecnormalize.pkl`` (SB3's
+    ``VecNormalize.save``), which it needs to act.
 
     :return: the path of the zip
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     model.save(path)
+    if model.get_vec_normalize_env() is not None:
+        model.get_vec_normalize_env().save(str(vec_normalize_path(path)))
     with open(path.with_suffix(".json"), "w") as f:
         json.dump(info.to_dict(), f, indent=2)
         f.write("\n")
@@ -424,7 +484,14 @@ def load_expert(path: str | os.PathLike, algo: str | None = None) -> tuple[BaseA
         algo = saved["algo"] if saved else path.stem.rsplit("-", 1)[-1].lower()
     if algo not in ALGOS:
         raise ValueError(f"cannot tell the algorithm of expert {path}: pass algo= or --algo (one of {sorted(ALGOS)})")
-    model = ALGOS[algo].load(path, device="cpu")
+    statistics = vec_normalize_path(path)
+    env = None
+    if statistics.is_file():
+        # The statistics hold no env; any env of the right spaces carries them (the model's own, when known).
+        env_id = saved["env_id"] if saved else None
+        env = VecNormalize.load(str(statistics), make_vec_env(_statistics_env(path, env_id), n_envs=1))
+        env.training, env.norm_reward = False, False
+    model = ALGOS[algo].load(path, env=env, device="cpu")
     if saved:
         saved.pop("evaluation", None)
         info = ExpertInfo(**saved)
@@ -432,6 +499,19 @@ def load_expert(path: str | os.PathLike, algo: str | None = None) -> tuple[BaseA
         provenance = {"source": f"loaded from {path}, no provenance file"}
         info = ExpertInfo(algo, "unknown", None, int(model.num_timesteps), provenance)
     return model, info
+
+
+def vec_normalize_path(zip_path: str | os.PathLike) -> Path:
+    """Where the ``VecNormalize`` statistics of the expert saved at ``zip_path`` go."""
+    zip_path = Path(zip_path)
+    return zip_path.with_name(f"{zip_path.stem}-vecnormalize.pkl")
+
+
+def _statistics_env(path: Path, env_id: str | None) -> str:
+    if env_id is None or env_id == "unknown":
+        raise ValueError(f"expert {path} has VecNormalize statistics but no provenance file naming its env")
+    _register(env_id)
+    return env_id
 
 
 def sha256_file(path: str | os.PathLike) -> str:

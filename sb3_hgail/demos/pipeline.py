@@ -58,7 +58,7 @@ def solved_expert(
 ) -> tuple[BaseAlgorithm, ExpertInfo]:
     """
     Train an expert with rl-zoo's hyperparameters and, while it does not succeed in every evaluation episode,
-    train it further (up to ``max_timesteps``).
+    train it further (up to ``max_timesteps``); on an env that reports no success, train it for the budget only.
 
     :param env_id: the task (its expert acts in its full-state twin)
     :param algo: the algorithm; ``None`` takes the task's default
@@ -87,9 +87,17 @@ def solved_expert(
     history = []
     while True:
         info.evaluation = evaluate_expert(model, info.env_id, eval_episodes, seed + EVALUATION_SEED_OFFSET)
-        history.append({"timesteps": info.timesteps, "success_rate": info.evaluation.success_rate})
-        logger.info("expert %s after %d steps: success rate %.2f", info.algo, info.timesteps, info.evaluation.success_rate)
-        if info.evaluation.success_rate == 1.0 or info.timesteps + extra_timesteps > max_timesteps:
+        success = info.evaluation.success_rate
+        history.append({"timesteps": info.timesteps, "success_rate": success, "mean_return": info.evaluation.mean_return})
+        logger.info(
+            "expert %s after %d steps: success rate %s, return %.2f",
+            info.algo,
+            info.timesteps,
+            success,
+            info.evaluation.mean_return,
+        )
+        # An env without a success signal (the MuJoCo tasks) has nothing to train towards beyond the zoo's budget.
+        if success is None or success == 1.0 or info.timesteps + extra_timesteps > max_timesteps:
             break
         continue_training(model, info, extra_timesteps, progress_bar)
     info.hyperparameters["evaluations_while_training"] = history

@@ -24,10 +24,12 @@ from sb3_hgail.envs import FULL_STATE_TWINS, position_only
 # "rollout" and "terminal_observation" hold full-state observations, which the saved demonstrations must not carry.
 WRAPPER_INFO_KEYS = frozenset({"rollout", "terminal_observation", "TimeLimit.truncated", "episode"})
 
-# The keep rule: an episode is kept only if its last step reached the goal (for Fetch, within the standard 0.05).
+# The keep rule: an episode is kept only if its last step reached the goal (for Fetch, within the standard 0.05);
+# on an env with no goal (the MuJoCo tasks), only if it ran to the time limit rather than ending in a fall.
 KEEP_RULE = (
     "keep an episode only if the info of its last step has is_success_standard == True where the env reports it "
-    "(Fetch: object within 0.05 of the goal), else is_success == True"
+    "(Fetch: object within 0.05 of the goal), else is_success == True; where the env reports neither (MuJoCo), "
+    "only if it was truncated at the time limit, not terminated"
 )
 
 
@@ -41,11 +43,16 @@ def observation_projection(env_id: str) -> Callable[[np.ndarray], np.ndarray] | 
 
 
 def is_success(trajectory: TrajectoryWithRew) -> bool:
-    """The keep rule (``KEEP_RULE``): the last step's info has ``is_success_standard`` (else ``is_success``) True."""
+    """
+    The keep rule (``KEEP_RULE``): the last step's info has ``is_success_standard`` (else ``is_success``) True, or
+    for an env that reports neither, SB3's ``TimeLimit.truncated``.
+    """
     if trajectory.infos is None:
         return False
     last = trajectory.infos[-1]
-    return bool(last.get("is_success_standard", last.get("is_success", False)))
+    if "is_success_standard" in last or "is_success" in last:
+        return bool(last.get("is_success_standard", last.get("is_success")))
+    return bool(last.get("TimeLimit.truncated", False))
 
 
 @dataclass
