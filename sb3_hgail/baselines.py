@@ -65,6 +65,24 @@ def train_method(method: str, task: str, env: VecEnv, seed: int, timesteps: int,
     raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
 
 
+def _bc_policy(env: VecEnv, policy_kwargs: dict[str, Any]) -> Any:
+    """
+    BC's policy: imitation's default (``FeedForward32Policy``), normalising its inputs when the task's entry
+    normalises (``make_task`` puts ``NormalizeFeaturesExtractor`` in ``policy_kwargs``); ``None`` lets BC build it.
+    """
+    if "features_extractor_class" not in policy_kwargs:
+        return None
+    import torch as th
+    from imitation.policies.base import FeedForward32Policy
+
+    return FeedForward32Policy(
+        observation_space=env.observation_space,
+        action_space=env.action_space,
+        lr_schedule=lambda _: th.finfo(th.float32).max,  # as imitation's BC builds its default policy
+        features_extractor_class=policy_kwargs["features_extractor_class"],
+    )
+
+
 def _train_imitation(
     method: str, task: str, env: VecEnv, seed: int, timesteps: int, bc_epochs: int, hyperparameters: dict[str, Any]
 ) -> Any:
@@ -81,12 +99,13 @@ def _train_imitation(
     demonstrations = load(hyperparameters.get("demonstrations"), task)
     learner = None if method == "bc" else PPO("MlpPolicy", env, seed=seed, **_ppo_arguments(hyperparameters))
     if bc_epochs > 0:
+        policy = learner.policy if learner is not None else _bc_policy(env, hyperparameters.get("policy_kwargs", {}))
         trainer = bc.BC(
             observation_space=env.observation_space,
             action_space=env.action_space,
             demonstrations=rollout.flatten_trajectories(demonstrations),
             rng=rng,
-            **({} if learner is None else {"policy": learner.policy}),  # GAIL's learner, initialised by BC
+            **({} if policy is None else {"policy": policy}),  # GAIL's learner, initialised by BC
         )
         trainer.train(n_epochs=bc_epochs, progress_bar=False)
         if learner is None:

@@ -33,26 +33,47 @@ from sb3_hgail.demos.manifest import package_versions
 
 
 def make_task(
-    task: str, seed: int, overrides: dict[str, Any] | None = None, monitor_dir: str | None = None
+    task: str, seed: int, overrides: dict[str, Any] | None = None, monitor_dir: str | None = None, method: str = "hgail"
 ) -> tuple[Any, dict[str, Any]]:
     """
     The task's vectorised env (``n_envs`` of the config, seeded) and the constructor arguments of its config entry
     (``policy`` included), with ``overrides`` applied and rl-zoo's own keys removed. With ``monitor_dir``, each
     env's ``Monitor`` writes its episodes (return, length, success) there, as SB3's ``results_plotter`` reads them.
+
+    The entry's ``normalize`` applies as rl-zoo applies it: ``method``'s env is wrapped in ``VecNormalize`` (the
+    entry's ``gamma`` added). imitation's BC and GAIL normalise inside their policy instead (imitation's
+    ``NormalizeFeaturesExtractor``), because their discriminator and demonstrations see the env's raw observations.
     """
     from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from sb3_hgail.demos.experts import vec_normalize_kwargs
 
     hyperparameters = {**task_hyperparameters(task), **(overrides or {})}
+    normalize = vec_normalize_kwargs(hyperparameters)
     monitor = {"monitor_dir": monitor_dir, "monitor_kwargs": {"info_keywords": ("is_success",)}} if monitor_dir else {}
     env = make_vec_env(task, n_envs=hyperparameters.pop("n_envs", 1), seed=seed, **monitor)
-    return env, {k: v for k, v in hyperparameters.items() if k not in ZOO_ONLY_KEYS}
+    hyperparameters = {k: v for k, v in hyperparameters.items() if k not in ZOO_ONLY_KEYS}
+    if normalize is not None and method in ("bc", "gail"):
+        from imitation.policies.base import NormalizeFeaturesExtractor
+
+        extractor = {"features_extractor_class": NormalizeFeaturesExtractor}
+        hyperparameters["policy_kwargs"] = {**hyperparameters.get("policy_kwargs", {}), **extractor}
+    elif normalize is not None:
+        env = VecNormalize(env, **normalize)
+    return env, hyperparameters
 
 
 def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any]:
-    """Return +- std and success rate (Fetch's at both thresholds) over ``n_episodes`` deterministic episodes."""
+    """
+    Return +- std and success rate (Fetch's at both thresholds) over ``n_episodes`` deterministic episodes, on the
+    env's raw observations (a model trained under ``VecNormalize`` normalises them with its frozen statistics).
+    """
     import gymnasium as gym
     from stable_baselines3.common.evaluation import evaluate_policy
     from stable_baselines3.common.monitor import Monitor
+
+    from sb3_hgail.demos.experts import on_raw_observations
 
     successes: list[bool] = []
     standard: list[bool] = []  # Fetch's success at the standard threshold, beside the paper's
@@ -66,7 +87,12 @@ def evaluate(model: Any, task: str, n_episodes: int, seed: int) -> dict[str, Any
     env = Monitor(gym.make(task))
     env.reset(seed=seed)
     returns, lengths = evaluate_policy(
-        model, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True, callback=record_success
+        on_raw_observations(model),
+        env,
+        n_eval_episodes=n_episodes,
+        deterministic=True,
+        return_episode_rewards=True,
+        callback=record_success,
     )
     return {
         "episodes": n_episodes,
@@ -120,6 +146,8 @@ def train_with_checkpoints(
 
     :return: the model, its env, the constructor arguments and the progress (timesteps, train seconds, parts)
     """
+    from stable_baselines3.common.vec_env import VecNormalize
+
     from sb3_hgail.baselines import LEARNERS, build_learner
 
     folder.mkdir(parents=True, exist_ok=True)
@@ -127,10 +155,13 @@ def train_with_checkpoints(
     progress = json.loads(progress_path.read_text()) if progress_path.is_file() else {"timesteps": 0, "train_seconds": 0.0}
     parts = progress.setdefault("parts", [])
     part = {"monitor_dir": f"monitor-{len(parts)}", "from_timesteps": progress["timesteps"]}
-    env, hyperparameters = make_task(task, seed, overrides, str(folder / part["monitor_dir"]))
+    env, hyperparameters = make_task(task, seed, overrides, str(folder / part["monitor_dir"]), method)
+    statistics_path = folder / "vecnormalize.pkl"  # VecNormalize's statistics, where the task normalises
     if progress["timesteps"] == 0:
         model = build_learner(method, env, seed, dict(hyperparameters))
     else:
+        if isinstance(env, VecNormalize):
+            env = VecNormalize.load(str(statistics_path), env.venv)
         model = LEARNERS[method].load(model_path, env=env)
     while progress["timesteps"] < timesteps:
         start = time.perf_counter()
@@ -138,6 +169,8 @@ def train_with_checkpoints(
         progress["train_seconds"] += time.perf_counter() - start
         progress["timesteps"] = part["until_timesteps"] = int(model.num_timesteps)
         model.save(model_path)
+        if isinstance(env, VecNormalize):
+            env.save(str(statistics_path))
         if part not in parts:
             parts.append(part)
         progress_path.write_text(json.dumps(progress, indent=2))
@@ -170,7 +203,7 @@ def run(
             )
             train_seconds, monitor_dir, parts = progress["train_seconds"], str(checkpoint[0]), progress["parts"]
         else:
-            env, hyperparameters = make_task(task, seed, overrides, monitor_dir)
+            env, hyperparameters = make_task(task, seed, overrides, monitor_dir, method)
             start = time.perf_counter()
             model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
             train_seconds, parts = time.perf_counter() - start, None

@@ -21,6 +21,9 @@ def latent_episode(
     Run one episode with ``model.predict`` and record states, latents, actions and the env's info; with
     ``frame_size``, also the rendered frames (``rgb_array``, square, before each step and after the last).
     """
+    from sb3_hgail.demos.experts import on_raw_observations
+
+    actor = on_raw_observations(model)  # a model trained under VecNormalize sees the observations it trained on
     render = {} if frame_size is None else {"render_mode": "rgb_array", "width": frame_size, "height": frame_size}
     env = gym.make(env_id, **render)
     obs, info = env.reset(seed=seed)
@@ -28,7 +31,7 @@ def latent_episode(
     record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": [], "phase": []}
     state, start, done = None, np.ones(1, dtype=bool), False
     while not done:
-        action, state = model.predict(obs, state=state, episode_start=start, deterministic=deterministic)
+        action, state = actor.predict(obs, state=state, episode_start=start, deterministic=deterministic)
         start = np.zeros(1, dtype=bool)
         record["observation"].append(np.asarray(obs).ravel())
         record["latent"].append(np.asarray(state).ravel())

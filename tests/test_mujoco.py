@@ -1,10 +1,19 @@
 """The primitive MuJoCo tasks: experts trained under VecNormalize as rl-zoo trains them, recorded on raw observations."""
 
+import json
+
 import gymnasium as gym
 import numpy as np
 import pytest
 from imitation.data.types import TrajectoryWithRew
+from imitation.policies.base import NormalizeFeaturesExtractor
+from stable_baselines3 import PPO
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import VecNormalize
 
+from sb3_hgail import HierGAIL
+from sb3_hgail.benchmark import evaluate, make_task
+from sb3_hgail.benchmark import main as benchmark_main
 from sb3_hgail.demos import load, make_demonstrations, read_manifest, train_expert
 from sb3_hgail.demos.experts import NormalizedExpert, acting_expert, load_expert, save_expert, vec_normalize_path
 from sb3_hgail.demos.record import is_success
@@ -41,11 +50,19 @@ def test_a_vecnormalize_expert_checkpoints_resumes_saves_and_acts_on_raw_observa
     assert not np.allclose(normalized, obs), "the expert does see other inputs than the env's"
 
 
-def test_mujoco_demonstrations_keep_raw_observations_and_episodes_that_reach_the_time_limit(tmp_path):
+@pytest.fixture(scope="module")
+def cheetah_demos(tmp_path_factory):
+    """Two episodes of a barely trained HalfCheetah expert (the task never ends early, so both are kept)."""
+    out = tmp_path_factory.mktemp("cheetah")
     folder = make_demonstrations(
-        "HalfCheetah-v5", tmp_path, algo="ppo", n_timesteps=128, overrides=TINY_PPO, n_episodes=2, eval_episodes=1,
+        "HalfCheetah-v5", out, algo="ppo", n_timesteps=128, overrides=TINY_PPO, n_episodes=2, eval_episodes=1,
         progress_bar=False,
     )  # fmt: skip
+    return out, folder
+
+
+def test_mujoco_demonstrations_keep_raw_observations_and_episodes_that_reach_the_time_limit(cheetah_demos, tmp_path):
+    out, folder = cheetah_demos
     trajectories = load(folder, "HalfCheetah-v5")
     env = gym.make("HalfCheetah-v5")
     for i, trajectory in enumerate(trajectories):  # recorded as the env gives them, not normalised
@@ -54,9 +71,9 @@ def test_mujoco_demonstrations_keep_raw_observations_and_episodes_that_reach_the
     manifest = read_manifest(folder)
     assert manifest["expert"]["hyperparameters"]["normalize"] == {"gamma": 0.98}
     assert manifest["expert"]["evaluation"]["success_rate"] is None
-    assert vec_normalize_path(tmp_path / manifest["expert"]["zip"]).is_file()
+    assert vec_normalize_path(out / manifest["expert"]["zip"]).is_file()
     # The saved expert, statistics included, records the same demonstrations again.
-    again = make_demonstrations("HalfCheetah-v5", tmp_path / "again", expert_path=tmp_path / manifest["expert"]["zip"],
+    again = make_demonstrations("HalfCheetah-v5", tmp_path / "again", expert_path=out / manifest["expert"]["zip"],
                                 n_episodes=2, eval_episodes=1, progress_bar=False)  # fmt: skip
     for a, b in zip(trajectories, load(again, "HalfCheetah-v5"), strict=True):
         np.testing.assert_array_equal(a.acts, b.acts)
@@ -76,3 +93,54 @@ def test_keep_rule_without_a_goal_is_the_time_limit(last_info, kept):
         obs=np.zeros((3, 1)), acts=np.zeros((2, 1)), infos=np.array([{}, last_info]), terminal=True, rews=np.zeros(2)
     )
     assert is_success(trajectory) is kept
+
+
+def test_the_benchmark_applies_the_entrys_normalize_as_rl_zoo_does():
+    env, hyperparameters = make_task("Hopper-v5", 0, method="hgail")
+    assert isinstance(env, VecNormalize) and env.norm_obs and not env.norm_reward and env.gamma == 0.999
+    assert "normalize" not in hyperparameters
+    env, hyperparameters = make_task("Hopper-v5", 0, method="gail")  # imitation's way: inside the policy
+    assert not isinstance(env, VecNormalize)
+    assert hyperparameters["policy_kwargs"]["features_extractor_class"] is NormalizeFeaturesExtractor
+    assert hyperparameters["policy_kwargs"]["net_arch"] == {"pi": [256, 256], "vf": [256, 256]}
+    env, _ = make_task("MountainToyCar-v1", 0, method="hgail")  # normalize: false
+    assert not isinstance(env, VecNormalize)
+
+
+@pytest.mark.parametrize("method", ["hgail", "gail"])
+def test_a_few_hundred_steps_on_a_mujoco_task_with_normalisation(method, cheetah_demos, tmp_path):
+    _, folder = cheetah_demos
+    tiny = {"demonstrations": str(folder), "n_steps": 64, "batch_size": 32, "n_epochs": 1, "pretrain_epochs": 1}
+    argv = ["run", "--task", "HalfCheetah-v5", "--method", method, "--seed", "0", "--eval-episodes", "1",
+            "--out", str(tmp_path), "--hyperparams", json.dumps(tiny)]  # fmt: skip
+    if method == "hgail":  # checkpointed: VecNormalize's statistics are saved with the model and resumed with it
+        checkpoints = tmp_path / "checkpoints" / "HalfCheetah-v5-hgail-seed0"
+        benchmark_main([*argv, "--timesteps", "128", "--checkpoint-every", "128"])
+        counted = statistics_count(checkpoints)
+        benchmark_main([*argv, "--timesteps", "256", "--checkpoint-every", "128"])
+        # 128 more steps and the resumed process's first reset, on top of the saved statistics (not from zero)
+        assert statistics_count(checkpoints) == pytest.approx(counted + 129)
+        assert HierGAIL.load(tmp_path / "models" / "HalfCheetah-v5-hgail-seed0.zip").num_timesteps == 256
+    else:
+        benchmark_main([*argv, "--timesteps", "256"])
+    unit = json.loads((tmp_path / "runs" / f"HalfCheetah-v5-{method}-seed0.json").read_text())
+    assert unit["timesteps"] == 256 and unit["length_mean"] == 1000
+
+
+def statistics_count(checkpoints) -> float:
+    return VecNormalize.load(str(checkpoints / "vecnormalize.pkl"), make_vec_env("HalfCheetah-v5")).obs_rms.count
+
+
+def test_evaluation_gives_a_vecnormalize_model_the_observations_it_trained_on():
+    env, _ = make_task("Hopper-v5", 0, method="ppo")
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=32, n_epochs=1, seed=0).learn(128)
+    statistics = model.get_vec_normalize_env()
+    plain = gym.make("Hopper-v5")
+    plain.reset(seed=7)  # as evaluate() seeds it; evaluate_policy resets it again, continuing that stream
+    obs, _ = plain.reset()
+    total, done = 0.0, False
+    while not done:
+        action, _ = model.predict(statistics.normalize_obs(obs), deterministic=True)
+        obs, reward, terminated, truncated, _ = plain.step(action)
+        total, done = total + reward, terminated or truncated
+    assert evaluate(model, "Hopper-v5", 1, seed=7)["return_mean"] == pytest.approx(total, rel=1e-5)  # Monitor rounds

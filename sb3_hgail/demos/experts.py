@@ -149,11 +149,11 @@ def zoo_hyperparams(algo: str, zoo_env_id: str) -> ZooHyperparams:
         n_timesteps=int(raw["n_timesteps"]),
         n_envs=int(raw.get("n_envs", 1)),
         kwargs=kwargs,
-        normalize=_normalize_kwargs(raw),
+        normalize=vec_normalize_kwargs(raw),
     )
 
 
-def _normalize_kwargs(entry: dict[str, Any]) -> dict[str, Any] | None:
+def vec_normalize_kwargs(entry: dict[str, Any]) -> dict[str, Any] | None:
     """``VecNormalize``'s arguments for a zoo entry, as rl-zoo's experiment manager reads its ``normalize`` key."""
     normalize = entry.get("normalize", False)
     if isinstance(normalize, str):
@@ -225,9 +225,10 @@ class FlatGoalExpert:
 
 class NormalizedExpert:
     """
-    An SB3 expert trained under ``VecNormalize``, acting on the plain env: each observation is normalised with the
-    statistics it was trained with, frozen, so that what it sees (and is recorded) is the env's raw observation.
-    Deterministic; usable by ``evaluate_policy`` and imitation's rollout, as ``FlatGoalExpert``.
+    An SB3 model trained under ``VecNormalize``, acting on the plain env: each observation is normalised with the
+    model's statistics, which it does not update, so that what it is given (and what is recorded) is the env's raw
+    observation. Usable by ``evaluate_policy`` (``predict``, the recurrent state passed through) and by imitation's
+    rollout (called as ``(obs, state, episode_start) -> (actions, state)``, deterministically), as ``FlatGoalExpert``.
 
     :param model: an SB3 model whose env is a ``VecNormalize`` (``model.get_vec_normalize_env()``)
     """
@@ -239,10 +240,17 @@ class NormalizedExpert:
             raise ValueError("NormalizedExpert needs a model trained (or loaded) with its VecNormalize statistics")
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
-        return self.model.predict(self.vec_normalize.normalize_obs(observation), state, episode_start, deterministic=True)
+        return self.model.predict(self.vec_normalize.normalize_obs(observation), state, episode_start, deterministic)
 
     def __call__(self, observation, state, episode_start):
         return self.predict(observation, state, episode_start)
+
+
+def on_raw_observations(model: Any) -> Any:
+    """``model`` wrapped in ``NormalizedExpert`` if it was trained under ``VecNormalize``, else ``model`` itself."""
+    if isinstance(model, BaseAlgorithm) and model.get_vec_normalize_env() is not None:
+        return NormalizedExpert(model)
+    return model
 
 
 def acting_expert(model: Any, env_id: str) -> Any:
@@ -252,9 +260,7 @@ def acting_expert(model: Any, env_id: str) -> Any:
     """
     if isinstance(getattr(model, "observation_space", None), gym.spaces.Dict) and env_id in TRAINING_ENV_IDS:
         return FlatGoalExpert(model)
-    if isinstance(model, BaseAlgorithm) and model.get_vec_normalize_env() is not None:
-        return NormalizedExpert(model)
-    return model
+    return on_raw_observations(model)
 
 
 def evaluate_expert(expert: Any, env_id: str, n_episodes: int = 100, seed: int = 0) -> ExpertEvaluation:
@@ -278,10 +284,13 @@ def evaluate_expert(expert: Any, env_id: str, n_episodes: int = 100, seed: int =
             if "is_success_standard" in locals_["info"]:
                 standard.append(bool(locals_["info"]["is_success_standard"]))
 
-    if isinstance(expert, BaseAlgorithm) and expert.get_vec_normalize_env() is not None:
-        expert = NormalizedExpert(expert)
     returns, lengths = evaluate_policy(
-        expert, env, n_eval_episodes=n_episodes, deterministic=True, return_episode_rewards=True, callback=note_success
+        on_raw_observations(expert),
+        env,
+        n_eval_episodes=n_episodes,
+        deterministic=True,
+        return_episode_rewards=True,
+        callback=note_success,
     )
     env.close()
     return ExpertEvaluation(
