@@ -55,6 +55,8 @@ def make_task(
     env = make_vec_env(task, n_envs=hyperparameters.pop("n_envs", 1), seed=seed, **monitor)
     hyperparameters = {k: v for k, v in hyperparameters.items() if k not in ZOO_ONLY_KEYS}
     if normalize is not None and method in ("bc", "gail"):
+        if not normalize.get("norm_obs", True):  # their rewards are the discriminator's: nothing else to normalise
+            return env, hyperparameters
         from imitation.policies.base import NormalizeFeaturesExtractor
 
         extractor = {"features_extractor_class": NormalizeFeaturesExtractor}
@@ -194,6 +196,7 @@ def run(
     import torch as th
 
     from sb3_hgail.baselines import LEARNERS, train_method
+    from sb3_hgail.demos.experts import save_statistics
 
     th.set_num_threads(1)
     with tempfile.TemporaryDirectory(prefix=f"{method}-{seed}-") as monitor_dir:
@@ -210,6 +213,7 @@ def run(
         saved = method == "hgail" and model_path is not None
         if saved:
             model.save(model_path)
+            save_statistics(model, model_path)  # a VecNormalize model acts through them (the latent plots)
         peak_memory_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # before reading the curve
         curve = None if method in OFFLINE_METHODS else learning_curve(monitor_dir, timesteps, parts=parts)
     return {
@@ -289,6 +293,7 @@ def best_and_median(runs: list[dict[str, Any]], method: str = "hgail") -> dict[s
 def write_figures(report: dict[str, Any], stem: Path) -> list[Path]:
     """The learning curves and the latent plots of the best and the median HierGAIL run, beside the results file."""
     from sb3_hgail import HierGAIL
+    from sb3_hgail.demos.experts import saved_statistics
     from sb3_hgail.plot_curves import plot_curves
     from sb3_hgail.plot_latent import plot_latent
 
@@ -299,7 +304,8 @@ def write_figures(report: dict[str, Any], stem: Path) -> list[Path]:
             print(f"no latent plot of the {rank} HierGAIL run: its model {r['model']} is not here")
             continue
         paths.append(stem.with_name(f"{stem.name}-latent-{rank}.png"))
-        plot_latent(HierGAIL.load(r["model"]), report["task"], paths[-1], seed=20_000 + r["seed"])
+        model = HierGAIL.load(r["model"], env=saved_statistics(r["model"], report["task"]))
+        plot_latent(model, report["task"], paths[-1], seed=20_000 + r["seed"])
     return paths
 
 

@@ -53,6 +53,7 @@ def write_clip(model: Any, env_id: str, path: str | Path, seed: int = 0, fps: in
 
 def main(argv: list[str] | None = None) -> None:
     from sb3_hgail import HierGAIL
+    from sb3_hgail.demos.experts import saved_statistics
 
     parser = argparse.ArgumentParser(prog="python -m sb3_hgail.clip", description=__doc__.split("\n\n")[0])
     parser.add_argument("model", type=Path, help="a saved HierGAIL zip")
@@ -60,7 +61,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", type=Path, default=Path("clip.gif"))
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
-    episode = write_clip(HierGAIL.load(args.model), args.env, args.out, args.seed)
+    # A model trained under VecNormalize acts through the statistics saved beside it.
+    model = HierGAIL.load(args.model, env=saved_statistics(args.model, args.env))
+    episode = write_clip(model, args.env, args.out, args.seed)
     print(f"wrote {args.out}: {len(episode['latent'])} steps, success {bool(episode['success_standard'])}")
 
 

@@ -110,6 +110,7 @@ def plot_latent(model: Any, env_id: str, path: str | Path, seed: int = 0, determ
 
 def main(argv: list[str] | None = None) -> None:
     from sb3_hgail import HierGAIL
+    from sb3_hgail.demos.experts import saved_statistics
 
     parser = argparse.ArgumentParser(prog="python -m sb3_hgail.plot_latent", description=__doc__.split("\n\n")[0])
     parser.add_argument("model", type=Path, help="a saved HierGAIL zip")
@@ -118,7 +119,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--stochastic", action="store_true", help="sample latents and actions instead of taking means")
     args = parser.parse_args(argv)
-    episode = plot_latent(HierGAIL.load(args.model), args.env, args.out, args.seed, not args.stochastic)
+    # A model trained under VecNormalize acts through the statistics saved beside it.
+    model = HierGAIL.load(args.model, env=saved_statistics(args.model, args.env))
+    episode = plot_latent(model, args.env, args.out, args.seed, not args.stochastic)
     print(f"wrote {args.out}: {len(episode['latent'])} steps, success {bool(episode['success'])}")
 
 

@@ -113,26 +113,43 @@ class LatentExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         """
         rl-zoo3's, with a database ``--storage`` opened with optuna's heartbeat: each worker marks its running trial
         alive every ``$SB3_HGAIL_HEARTBEAT_INTERVAL`` seconds (default 60), and a trial not marked for twice that
-        long, whose worker was killed, is set to FAIL by the next worker to start a trial on the study.
+        long, whose worker was killed, is set to FAIL when a worker next opens the study or starts a trial on it.
         """
         if self.storage is None or "://" not in self.storage:  # in memory, or a journal file
             return super().hyperparameters_optimization()
-        storage = database_storage(self.storage, int(os.environ.get(HEARTBEAT_ENV_VAR, DEFAULT_HEARTBEAT_INTERVAL)))
+        storage = database_storage(self.storage, heartbeat_interval())
         create_study = optuna.create_study
-        # rl-zoo3 hands its --storage string to optuna.create_study; hand it the storage object instead.
-        with mock.patch.object(optuna, "create_study", lambda **kwargs: create_study(**{**kwargs, "storage": storage})):
+
+        def create_study_with_heartbeat(**kwargs: Any) -> optuna.Study:
+            study = create_study(**{**kwargs, "storage": storage})
+            # Before rl-zoo counts the running trials against --max-total-trials: a dead worker's trial is not one.
+            optuna.storages.fail_stale_trials(study)
+            return study
+
+        # rl-zoo3 hands its --storage string to optuna.create_study; hand it the storage object instead. The patch
+        # holds for this call only, in this process (rl-zoo's own trials run in threads of it, after the study is made).
+        with mock.patch.object(optuna, "create_study", create_study_with_heartbeat):
             super().hyperparameters_optimization()
+
+
+def heartbeat_interval() -> int:
+    """``$SB3_HGAIL_HEARTBEAT_INTERVAL``, whole seconds >= 1, or the default."""
+    value = os.environ.get(HEARTBEAT_ENV_VAR, str(DEFAULT_HEARTBEAT_INTERVAL))
+    if not value.isdigit() or int(value) < 1:
+        raise ValueError(f"${HEARTBEAT_ENV_VAR} must be a whole number of seconds >= 1, got {value!r}")
+    return int(value)
 
 
 def database_storage(url: str, heartbeat_interval: int, attempts: int = 10) -> optuna.storages.RDBStorage:
     """
     optuna's storage on the database at ``url``, with a heartbeat. Workers started together on a new database all
-    create optuna's tables; all but one fail on a duplicate, and find the tables made when they try again.
+    create optuna's tables (and PostgreSQL's enum types); all but one fail on a duplicate, and find the tables made
+    when they try again.
     """
     for attempt in range(attempts):
         try:
             return optuna.storages.RDBStorage(url, heartbeat_interval=heartbeat_interval, grace_period=2 * heartbeat_interval)
-        except sqlalchemy.exc.IntegrityError:
+        except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError):
             if attempt == attempts - 1:
                 raise
             time.sleep(1.0)

@@ -52,7 +52,7 @@ def test_hgail_trains_from_a_data_collector_dataset(minari_folder):
     assert all(len(t.infos) == len(t.acts) for t in trajectories)
 
 
-@pytest.mark.parametrize("env_id", ["MountainToyCar-v1", "MountainToyCarContinuous-v1"])
+@pytest.mark.parametrize("env_id", ["MountainToyCar-v1", "MountainToyCarContinuous-v1", "FetchPickAndPlaceFlat-v1"])
 def test_bundled_demonstrations_round_trip_through_minari(env_id, capsys):
     demos_main(["export-minari", env_id])
     assert default_dataset_id(env_id) in capsys.readouterr().out
@@ -67,12 +67,13 @@ def test_bundled_demonstrations_round_trip_through_minari(env_id, capsys):
         assert list(copy.infos) == list(original.infos)
     # The hidden sub-task is a step info of the Minari dataset itself, for any Minari user.
     episode = minari.load_dataset(default_dataset_id(env_id))[0]
-    assert episode.infos["pushing_right"][1:].tolist() == [info["pushing_right"] for info in bundled[0].infos]
+    hidden = "phase" if env_id.startswith("Fetch") else "pushing_right"
+    assert episode.infos[hidden][1:].tolist() == [info[hidden] for info in bundled[0].infos]
 
 
 def test_export_refuses_to_overwrite_a_dataset():
     demos_main(["export-minari", "MountainToyCar-v1"])
-    with pytest.raises(SystemExit, match="already exists"):
+    with pytest.raises(SystemExit, match=r"exists already.*minari delete"):
         demos_main(["export-minari", "MountainToyCar-v1"])
     assert len(load(default_dataset_id("MountainToyCar-v1"))) == len(load("MountainToyCar-v1")), "still readable"
 
@@ -81,6 +82,12 @@ def test_minari_datasets_get_the_same_checks(toy_car_demos):
     collect("MountainToyCar-v1", 1, "test/discrete-v0")
     with pytest.raises(ValueError, match=r"trajectory 0 of Minari dataset test/discrete-v0 has actions of shape"):
         load("test/discrete-v0", "MountainToyCarContinuous-v1")
+    # Without an env, the spaces the dataset records are checked.
+    acts = toy_car_demos[0].acts.copy()
+    acts[2] = 5
+    to_minari([dataclasses.replace(toy_car_demos[0], acts=acts)], "test/outside-v0", "MountainToyCar-v1")
+    with pytest.raises(ValueError, match=r"Minari dataset test/outside-v0 has action 5 at step 2, the given space expects"):
+        load("test/outside-v0")
     obs = toy_car_demos[0].obs.copy()
     obs[3] = np.nan
     nan = dataclasses.replace(toy_car_demos[0], obs=obs)

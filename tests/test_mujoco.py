@@ -15,8 +15,17 @@ from sb3_hgail import HierGAIL
 from sb3_hgail.benchmark import evaluate, make_task
 from sb3_hgail.benchmark import main as benchmark_main
 from sb3_hgail.demos import load, make_demonstrations, read_manifest, train_expert
-from sb3_hgail.demos.experts import NormalizedExpert, acting_expert, load_expert, save_expert, vec_normalize_path
+from sb3_hgail.demos.experts import (
+    NormalizedExpert,
+    acting_expert,
+    load_expert,
+    save_expert,
+    saved_statistics,
+    sha256_file,
+    vec_normalize_path,
+)
 from sb3_hgail.demos.record import is_success
+from sb3_hgail.plot_latent import main as plot_main
 
 # rl-zoo's PPO entry with a tiny rollout, so that a few hundred steps take a few updates.
 TINY_PPO = {"n_steps": 64, "batch_size": 32, "n_epochs": 1}
@@ -45,9 +54,11 @@ def test_a_vecnormalize_expert_checkpoints_resumes_saves_and_acts_on_raw_observa
     expert = acting_expert(loaded, "Hopper-v5")
     assert isinstance(expert, NormalizedExpert)
     obs, _ = gym.make("Hopper-v5").reset(seed=0)
-    normalized = loaded.get_vec_normalize_env().normalize_obs(obs[None])
-    np.testing.assert_array_equal(expert.predict(obs[None])[0], loaded.predict(normalized, deterministic=True)[0])
-    assert not np.allclose(normalized, obs), "the expert does see other inputs than the env's"
+    # The reloaded expert acts as the trained one did on what it saw in training (the normalised observation) ...
+    normalized = resumed.get_vec_normalize_env().normalize_obs(obs[None])
+    np.testing.assert_array_equal(expert.predict(obs[None])[0], resumed.predict(normalized, deterministic=True)[0])
+    # ... which is not what it would do on the raw observation.
+    assert not np.allclose(expert.predict(obs[None])[0], loaded.predict(obs[None], deterministic=True)[0])
 
 
 @pytest.fixture(scope="module")
@@ -71,7 +82,9 @@ def test_mujoco_demonstrations_keep_raw_observations_and_episodes_that_reach_the
     manifest = read_manifest(folder)
     assert manifest["expert"]["hyperparameters"]["normalize"] == {"gamma": 0.98}
     assert manifest["expert"]["evaluation"]["success_rate"] is None
-    assert vec_normalize_path(out / manifest["expert"]["zip"]).is_file()
+    statistics = vec_normalize_path(out / manifest["expert"]["zip"])
+    assert manifest["expert"]["vecnormalize"] == statistics.name
+    assert manifest["expert"]["vecnormalize_sha256"] == sha256_file(statistics)
     # The saved expert, statistics included, records the same demonstrations again.
     again = make_demonstrations("HalfCheetah-v5", tmp_path / "again", expert_path=out / manifest["expert"]["zip"],
                                 n_episodes=2, eval_episodes=1, progress_bar=False)  # fmt: skip
@@ -120,15 +133,24 @@ def test_a_few_hundred_steps_on_a_mujoco_task_with_normalisation(method, cheetah
         benchmark_main([*argv, "--timesteps", "256", "--checkpoint-every", "128"])
         # 128 more steps and the resumed process's first reset, on top of the saved statistics (not from zero)
         assert statistics_count(checkpoints) == pytest.approx(counted + 129)
-        assert HierGAIL.load(tmp_path / "models" / "HalfCheetah-v5-hgail-seed0.zip").num_timesteps == 256
+        model_path = tmp_path / "models" / "HalfCheetah-v5-hgail-seed0.zip"
+        assert HierGAIL.load(model_path).num_timesteps == 256
+        # The saved model keeps its statistics beside it, and the latent plot acts through them.
+        loaded = HierGAIL.load(model_path, env=saved_statistics(model_path, "HalfCheetah-v5"))
+        np.testing.assert_array_equal(loaded.get_vec_normalize_env().obs_rms.mean, load_counted(checkpoints).obs_rms.mean)
+        plot_main([str(model_path), "--env", "HalfCheetah-v5", "--out", str(tmp_path / "latent.png")])
     else:
         benchmark_main([*argv, "--timesteps", "256"])
     unit = json.loads((tmp_path / "runs" / f"HalfCheetah-v5-{method}-seed0.json").read_text())
     assert unit["timesteps"] == 256 and unit["length_mean"] == 1000
 
 
+def load_counted(checkpoints) -> VecNormalize:
+    return VecNormalize.load(str(checkpoints / "vecnormalize.pkl"), make_vec_env("HalfCheetah-v5"))
+
+
 def statistics_count(checkpoints) -> float:
-    return VecNormalize.load(str(checkpoints / "vecnormalize.pkl"), make_vec_env("HalfCheetah-v5")).obs_rms.count
+    return load_counted(checkpoints).obs_rms.count
 
 
 def test_evaluation_gives_a_vecnormalize_model_the_observations_it_trained_on():

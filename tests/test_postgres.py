@@ -61,7 +61,7 @@ def postgres_url():
     def run(*command):
         subprocess.run([*as_user, *command], check=True, capture_output=True, cwd=folder)
 
-    run(str(bin_dir / "initdb"), "-D", str(data), "-U", "postgres", "--auth=trust")
+    run(str(bin_dir / "initdb"), "-D", str(data), "-U", "postgres", "--auth=trust", "--no-locale", "-E", "UTF8")
     options = f"-p {port} -k {folder} -c listen_addresses=127.0.0.1"
     run(str(bin_dir / "pg_ctl"), "-D", str(data), "-o", options, "-l", str(folder / "server.log"), "-w", "start")
     try:
@@ -114,16 +114,16 @@ def test_two_workers_fill_one_study_and_a_killed_workers_trial_is_failed(postgre
     (running,) = study.get_trials(states=(TrialState.RUNNING,))
     time.sleep(3)  # past the grace period of two missed heartbeats
 
-    # ... until the next worker on the study marks it failed, and continues the study where it was. rl-zoo counts
-    # the stale trial as running when it starts, so a cap of 2 more trials than were done gives 2 new ones.
-    cap = ["-n", "512", "--max-total-trials", str(len(trials) + 2)]
+    # ... until the next worker on the study marks it failed, and continues the study where it was: with a cap of
+    # one more trial than were done, the dead worker's trial does not count as the one still running.
+    cap = ["-n", "512", "--max-total-trials", str(len(trials) + 1)]
     finish(worker(postgres_url, tmp_path / "again", *cap, "--seed", "3"))
     after = optuna.load_study(study_name=STUDY, storage=postgres_url).get_trials()
     assert after[running.number].state == TrialState.FAIL
     assert not [t for t in after if t.state == TrialState.RUNNING]
     assert {t.number: t.value for t in after if t.number in before} == before, "earlier trials kept"
     new = [t for t in after if t.number > running.number]
-    assert len(new) == 2 and all(t.state == TrialState.COMPLETE for t in new)
+    assert len(new) == 1 and new[0].state == TrialState.COMPLETE
 
     # optuna-dashboard, pointed at the same URL, shows the study and every trial in it.
     port = free_port()

@@ -20,7 +20,7 @@ import torch
 
 from sb3_hgail.demos.experts import ALGOS, SCRIPTED
 from sb3_hgail.demos.load import BUNDLED_ENV_IDS, DEMOS_ENV_VAR, bundled_demos_root, load
-from sb3_hgail.demos.minari_io import DEFAULT_DATA_FORMAT, default_dataset_id, export_bundled
+from sb3_hgail.demos.minari_io import datasets_root, default_dataset_id, export_bundled
 from sb3_hgail.demos.pipeline import make_demonstrations
 from sb3_hgail.demos.summary import plot_demonstrations, summarize
 from sb3_hgail.paths import is_installed_data
@@ -82,7 +82,6 @@ def build_parser() -> argparse.ArgumentParser:
     )
     export.add_argument("envs", nargs="*", metavar="ENV_ID", help=f"default: {', '.join(BUNDLED_ENV_IDS)}")
     export.add_argument("--dataset-id", help=f"the Minari id to write (one env only; default: {default_dataset_id('ENV_ID')})")
-    export.add_argument("--data-format", choices=("hdf5", "arrow"), default=DEFAULT_DATA_FORMAT, help="default: %(default)s")
     return parser
 
 
@@ -142,10 +141,11 @@ def run_export(args: argparse.Namespace) -> None:
     if args.dataset_id and len(envs) != 1:
         parser_error(f"--dataset-id needs exactly one env, got {envs}")
     for env_id in envs:
-        try:
-            dataset = export_bundled(env_id, args.dataset_id, args.data_format)
-        except ValueError as error:  # an existing dataset of that id, which Minari never overwrites
-            sys.exit(f"error: {error} (`minari delete ID` removes one)")
+        dataset_id = args.dataset_id or default_dataset_id(env_id)
+        if (datasets_root() / dataset_id).exists():  # Minari never writes over a dataset
+            sys.exit(f"error: Minari dataset {dataset_id} exists already in {datasets_root()}; `minari delete {dataset_id}` "
+                     "removes it, or pass another --dataset-id")  # fmt: skip
+        dataset = export_bundled(env_id, dataset_id)
         print(f"{env_id}: {dataset.total_episodes} episodes, {dataset.total_steps} steps -> Minari dataset {dataset.id}")
 
 

@@ -469,8 +469,7 @@ def save_expert(model: BaseAlgorithm, info: ExpertInfo, path: str | os.PathLike)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     model.save(path)
-    if model.get_vec_normalize_env() is not None:
-        model.get_vec_normalize_env().save(str(vec_normalize_path(path)))
+    save_statistics(model, path)
     with open(path.with_suffix(".json"), "w") as f:
         json.dump(info.to_dict(), f, indent=2)
         f.write("\n")
@@ -493,13 +492,9 @@ def load_expert(path: str | os.PathLike, algo: str | None = None) -> tuple[BaseA
         algo = saved["algo"] if saved else path.stem.rsplit("-", 1)[-1].lower()
     if algo not in ALGOS:
         raise ValueError(f"cannot tell the algorithm of expert {path}: pass algo= or --algo (one of {sorted(ALGOS)})")
-    statistics = vec_normalize_path(path)
     env = None
-    if statistics.is_file():
-        # The statistics hold no env; any env of the right spaces carries them (the model's own, when known).
-        env_id = saved["env_id"] if saved else None
-        env = VecNormalize.load(str(statistics), make_vec_env(_statistics_env(path, env_id), n_envs=1))
-        env.training, env.norm_reward = False, False
+    if vec_normalize_path(path).is_file():
+        env = saved_statistics(path, _statistics_env(path, saved["env_id"] if saved else None))
     model = ALGOS[algo].load(path, env=env, device="cpu")
     if saved:
         saved.pop("evaluation", None)
@@ -511,9 +506,29 @@ def load_expert(path: str | os.PathLike, algo: str | None = None) -> tuple[BaseA
 
 
 def vec_normalize_path(zip_path: str | os.PathLike) -> Path:
-    """Where the ``VecNormalize`` statistics of the expert saved at ``zip_path`` go."""
+    """Where the ``VecNormalize`` statistics of the model saved at ``zip_path`` go."""
     zip_path = Path(zip_path)
     return zip_path.with_name(f"{zip_path.stem}-vecnormalize.pkl")
+
+
+def save_statistics(model: BaseAlgorithm, zip_path: str | os.PathLike) -> None:
+    """Save the ``VecNormalize`` statistics of ``model``, if it has any, beside its zip (``vec_normalize_path``)."""
+    if model.get_vec_normalize_env() is not None:
+        model.get_vec_normalize_env().save(str(vec_normalize_path(zip_path)))
+
+
+def saved_statistics(zip_path: str | os.PathLike, env_id: str) -> VecNormalize | None:
+    """
+    The ``VecNormalize`` statistics saved beside ``zip_path``, frozen, on one ``env_id`` env, to load the model
+    with (``ALGO.load(zip_path, env=...)``) so that it acts as it trained; ``None`` if it was saved without any.
+    """
+    path = vec_normalize_path(zip_path)
+    if not path.is_file():
+        return None
+    # The statistics hold no env; any env of the right spaces carries them.
+    env = VecNormalize.load(str(path), make_vec_env(env_id, n_envs=1))
+    env.training, env.norm_reward = False, False
+    return env
 
 
 def _statistics_env(path: Path, env_id: str | None) -> str:

@@ -81,10 +81,12 @@ def load(
             )
         env_id = env_id or source_env_id
         trajectories, where = _read_bundled(source_env_id)
-    elif is_minari_dataset(source):
-        trajectories, where = from_minari(source), f"Minari dataset {source.id}"
-    elif isinstance(source, str) and not os.path.exists(source) and is_local_dataset_id(source):
-        trajectories, where = from_minari(load_local_dataset(source)), f"Minari dataset {source}"
+    elif is_minari_dataset(source) or (isinstance(source, str) and not os.path.exists(source) and is_local_dataset_id(source)):
+        dataset = source if is_minari_dataset(source) else load_local_dataset(source)
+        trajectories, where = from_minari(dataset), f"Minari dataset {dataset.id}"
+        # Without an env, the spaces the dataset records are the ones to check against.
+        observation_space = observation_space or (None if env_id else dataset.observation_space)
+        action_space = action_space or (None if env_id else dataset.action_space)
     elif isinstance(source, str | os.PathLike):
         trajectories, where = _read_folder(Path(source)), f"the demonstrations in {source}"
     elif isinstance(source, Sequence):

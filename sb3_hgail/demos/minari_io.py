@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -20,7 +21,8 @@ import numpy as np
 from imitation.data.types import Trajectory, TrajectoryWithRew
 
 MINARI_EXTRA = "pip install 'sb3-hgail[minari]'"
-DEFAULT_DATA_FORMAT = "hdf5"
+# Minari's arrow storage cannot read back scalar info columns (pushing_right, phase) as 0.5.4 writes them.
+DATA_FORMAT = "hdf5"
 
 
 def _minari():
@@ -32,14 +34,23 @@ def _minari():
 
 
 def is_minari_dataset(source: Any) -> bool:
-    """Whether ``source`` is a ``minari.MinariDataset``, without importing minari for anything else."""
-    return type(source).__name__ == "MinariDataset" and type(source).__module__.startswith("minari")
+    """Whether ``source`` is a ``minari.MinariDataset`` (false without importing minari if nothing imported it)."""
+    minari = sys.modules.get("minari")
+    return minari is not None and isinstance(source, minari.MinariDataset)
+
+
+def datasets_root() -> Path:
+    """
+    Minari's local folder, found as Minari finds it but without its ``get_dataset_path``, which creates the
+    folder: looking must not write.
+    """
+    root = os.environ.get("MINARI_DATASETS_PATH")
+    return Path(os.path.join(os.path.expanduser("~"), ".minari", "datasets") if root is None else root)
 
 
 def is_local_dataset_id(source: str) -> bool:
-    """Whether ``source`` names a dataset in Minari's local folder (never downloads, never creates the folder)."""
-    root = os.environ.get("MINARI_DATASETS_PATH") or os.path.join(os.path.expanduser("~"), ".minari", "datasets")
-    return not os.path.isabs(source) and (Path(root) / source / "data").is_dir()
+    """Whether ``source`` names a dataset in Minari's local folder."""
+    return not os.path.isabs(source) and (datasets_root() / source / "data").is_dir()
 
 
 def load_local_dataset(dataset_id: str) -> Any:
@@ -76,16 +87,9 @@ def from_minari(dataset: Any) -> list[TrajectoryWithRew]:
     return trajectories
 
 
-def to_minari(
-    trajectories: Sequence[Trajectory],
-    dataset_id: str,
-    env_id: str,
-    *,
-    data_format: str = DEFAULT_DATA_FORMAT,
-    **metadata: Any,
-) -> Any:
+def to_minari(trajectories: Sequence[Trajectory], dataset_id: str, env_id: str, **metadata: Any) -> Any:
     """
-    Write imitation trajectories as the local Minari dataset ``dataset_id`` of ``env_id`` and return it.
+    Write imitation trajectories as the local Minari dataset ``dataset_id`` of ``env_id`` (HDF5) and return it.
 
     :param metadata: passed to ``minari.create_dataset_from_buffers`` (``algorithm_name``, ``description``, ...)
     :raises ValueError: if a dataset of that id exists already (Minari never overwrites one)
@@ -112,7 +116,7 @@ def to_minari(
             )
         )
     try:
-        return minari.create_dataset_from_buffers(dataset_id, buffers, env=env_id, data_format=data_format, **metadata)
+        return minari.create_dataset_from_buffers(dataset_id, buffers, env=env_id, data_format=DATA_FORMAT, **metadata)
     except Exception:
         # Minari makes the dataset's folder first; a failed write would leave an unreadable dataset of that id.
         if not existed:
@@ -176,7 +180,7 @@ def default_dataset_id(env_id: str) -> str:
     return f"sb3-hgail/{env_id}/expert-v0"
 
 
-def export_bundled(env_id: str, dataset_id: str | None = None, data_format: str = DEFAULT_DATA_FORMAT) -> Any:
+def export_bundled(env_id: str, dataset_id: str | None = None) -> Any:
     """Write the bundled demonstrations of ``env_id`` as a local Minari dataset, described from their manifest."""
     from sb3_hgail.demos.load import bundled_demos_path, load
     from sb3_hgail.demos.manifest import read_manifest
@@ -186,7 +190,6 @@ def export_bundled(env_id: str, dataset_id: str | None = None, data_format: str 
         load(env_id),
         dataset_id or default_dataset_id(env_id),
         env_id,
-        data_format=data_format,
         algorithm_name=manifest["expert"]["algo"],
         description=(
             f"The sb3-hgail demonstrations of {env_id}, made by `{manifest['command']}`. Step infos keep the hidden "

@@ -15,6 +15,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from sb3_hgail.demos.experts import (
     SCRIPTED,
     ExpertInfo,
+    FlatGoalExpert,
     acting_expert,
     check_env_matches,
     continue_training,
@@ -28,6 +29,7 @@ from sb3_hgail.demos.experts import (
     sha256_file,
     train_expert,
     training_env_id,
+    vec_normalize_path,
 )
 from sb3_hgail.demos.load import load
 from sb3_hgail.demos.manifest import package_versions, trajectory_stats, verify_manifest, write_manifest
@@ -163,7 +165,8 @@ def make_demonstrations(
     else:
         model, info = load_expert(expert_path, algo)
         # A goal-env expert (Dict observations) is checked and evaluated where it was trained.
-        trained_on = training_env_id(env_id) if acting_expert(model, env_id) is not model else expert_env_id(env_id)
+        goal_env = isinstance(acting_expert(model, env_id), FlatGoalExpert)
+        trained_on = training_env_id(env_id) if goal_env else expert_env_id(env_id)
         check_env_matches(model, trained_on)
         info.env_id = trained_on if info.env_id == "unknown" else info.env_id
         info.evaluation = evaluate_expert(model, trained_on, eval_episodes, seed + EVALUATION_SEED_OFFSET)
@@ -206,6 +209,10 @@ def _manifest(
             "zip_bytes": zip_path.stat().st_size,
             "trained_here": trained_here,
         }
+        statistics = vec_normalize_path(zip_path)
+        if statistics.is_file():  # the expert acts through them (NormalizedExpert)
+            expert["vecnormalize"] = statistics.name
+            expert["vecnormalize_sha256"] = sha256_file(statistics)
     return {
         "env_id": env_id,
         "expert_env_id": recording.expert_env_id,
