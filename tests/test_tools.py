@@ -223,3 +223,21 @@ def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_p
     unit = json.loads((tmp_path / "runs" / f"MountainToyCar-v1-{method}-seed0.json").read_text())
     assert unit["timesteps"] == 128 and unit["train_seconds"] == pytest.approx(progress["train_seconds"])
     assert (HierGAIL if method == "hgail" else PPO).load(folder / "model.zip").num_timesteps == 128
+
+
+def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tmp_path):
+    from test_hgail import tiny_model
+
+    from sb3_hgail.diagnose import diagnose
+    from sb3_hgail.diagnose import main as diagnose_main
+
+    model = tiny_model(demos=toy_car_demos).learn(128)
+    report = diagnose(model, "MountainToyCar-v1", n_episodes=1)
+    assert report["episodes"] == 1 and report["beta"] == model.beta
+    assert report["information_limit"] == model.kl_limit * model.latent_dim
+    for key in ("disc_expert_probability_on_demonstrations", "disc_expert_probability_on_agent"):
+        assert 0.0 <= report[key] <= 1.0
+    assert np.isfinite([report["transition_kl"], report["transition_nll_of_labels"]]).all()
+    model.save(tmp_path / "model.zip")
+    diagnose_main([str(tmp_path / "model.zip"), "--env", "MountainToyCar-v1", "--episodes", "1"])
+    assert json.loads(capsys.readouterr().out)["beta"] == pytest.approx(model.beta)

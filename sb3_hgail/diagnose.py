@@ -1,0 +1,83 @@
+"""
+What D, Q and T of a trained HierGAIL model do, on its demonstrations and on episodes of its own.
+
+    python -m sb3_hgail.diagnose results/models/FetchPickAndPlaceFlat-v1-hgail-seed0.zip --env FetchPickAndPlaceFlat-v1
+
+Prints, as JSON: D's probability of "expert" and its accuracy on the demonstrations and on the agent's steps
+(deterministic episodes, latent carried), Q's log-likelihood of the agent's latents, T's NLL of Q's labels and
+KL(T || r) on the demonstrations against I_c, and beta.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+
+from sb3_hgail.common.expert import reread_expert_data
+from sb3_hgail.hgail.losses import transition_loss
+from sb3_hgail.hgail.networks import marginal
+
+
+def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) -> dict[str, float]:
+    """D, Q and T statistics of ``model`` on its demonstrations and on ``n_episodes`` of its own episodes."""
+    from sb3_hgail.plot_latent import latent_episode
+
+    episodes = [latent_episode(model, env_id, seed + i) for i in range(n_episodes)]
+    states = np.concatenate([e["observation"] for e in episodes]).astype(np.float32)
+    vec_normalize = model.get_vec_normalize_env()
+    states = states if vec_normalize is None else vec_normalize.normalize_obs(states)
+    states = states if model.state_normalizer is None else model.state_normalizer(states)
+    as_tensor = lambda x: th.as_tensor(x, device=model.device)  # noqa: E731
+    agent_states = as_tensor(states).float()
+    agent_actions = as_tensor(np.concatenate([e["action"] for e in episodes]))
+    discrete = isinstance(model.action_space, spaces.Discrete)
+    agent_actions = agent_actions.long().reshape(-1) if discrete else agent_actions.float()
+    if model.expert is None:  # saved without its demonstrations: read them from where they came from
+        model.expert = reread_expert_data(model.demonstrations_source, model.state_space, model.action_space)
+    agent_latents = as_tensor(np.concatenate([e["latent"] for e in episodes])).float()
+    expert_states, expert_actions = model._expert_tensors()
+    labels_states, labels, previous = model._transition_inputs()
+    with th.no_grad():
+        expert_p = th.sigmoid(model.discriminator(expert_states, expert_actions))
+        agent_p = th.sigmoid(model.discriminator(agent_states, agent_actions))
+        stats = transition_loss(
+            model.transition(previous, labels_states), labels, marginal(model.latent_dim, model.device), model.beta,
+            model.information_limit,
+        )  # fmt: skip
+        q_log_likelihood = model.posterior(agent_states, agent_actions).log_prob(agent_latents).mean()
+    return {
+        "episodes": n_episodes,
+        "success_rate": float(np.mean([e["success"] for e in episodes])),
+        "disc_expert_probability_on_demonstrations": float(expert_p.mean()),
+        "disc_expert_probability_on_agent": float(agent_p.mean()),
+        "disc_accuracy_on_demonstrations": float((expert_p > 0.5).float().mean()),
+        "disc_accuracy_on_agent": float((agent_p < 0.5).float().mean()),
+        "posterior_log_likelihood_of_agent_latents": float(q_log_likelihood),
+        "transition_nll_of_labels": float(stats.nll),
+        "transition_kl": float(stats.kl),
+        "information_limit": float(model.information_limit),
+        "beta": float(model.beta),
+    }
+
+
+def main(argv: list[str] | None = None) -> None:
+    from sb3_hgail import HierGAIL
+    from sb3_hgail.demos.experts import saved_statistics
+
+    parser = argparse.ArgumentParser(prog="python -m sb3_hgail.diagnose", description=__doc__.split("\n\n")[0])
+    parser.add_argument("model", help="a saved HierGAIL zip")
+    parser.add_argument("--env", required=True, help="env id of its episodes")
+    parser.add_argument("--episodes", type=int, default=10)
+    args = parser.parse_args(argv)
+    th.set_num_threads(1)
+    model = HierGAIL.load(args.model, env=saved_statistics(args.model, args.env))
+    print(json.dumps(diagnose(model, args.env, args.episodes), indent=2))
+
+
+if __name__ == "__main__":
+    main()
