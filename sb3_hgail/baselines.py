@@ -43,10 +43,30 @@ def build_learner(method: str, env: VecEnv, seed: int, hyperparameters: dict[str
     return LEARNERS[method](policy, env, seed=seed, **hyperparameters)
 
 
-def train_method(method: str, task: str, env: VecEnv, seed: int, timesteps: int, hyperparameters: dict[str, Any]) -> Any:
-    """Train ``method`` on ``env`` for ``timesteps`` env steps; returns an object with SB3's ``predict``."""
+def log_to_csv(model: Any, folder: str | None) -> Any:
+    """``model`` with SB3's logger writing every iteration's values to ``folder/progress.csv`` (nothing if ``None``)."""
+    if folder is not None:
+        from stable_baselines3.common.logger import configure
+
+        model.set_logger(configure(str(folder), ["csv"]))
+    return model
+
+
+def train_method(
+    method: str,
+    task: str,
+    env: VecEnv,
+    seed: int,
+    timesteps: int,
+    hyperparameters: dict[str, Any],
+    log_dir: str | None = None,
+) -> Any:
+    """
+    Train ``method`` on ``env`` for ``timesteps`` env steps; returns an object with SB3's ``predict``. An SB3 method
+    logs each iteration (losses, D/Q/T statistics, beta) to ``log_dir/progress.csv`` when it is given.
+    """
     if method in LEARNERS:
-        return build_learner(method, env, seed, hyperparameters).learn(timesteps)
+        return log_to_csv(build_learner(method, env, seed, hyperparameters), log_dir).learn(timesteps)
     policy = hyperparameters.pop("policy", "MlpPolicy")
     bc_epochs = hyperparameters.pop("bc_epochs", 50)
     # GAIL starts from a BC policy with this many epochs (the paper's Fetch set-up); 0 starts it from scratch.

@@ -138,6 +138,35 @@ def learning_curve(
     }
 
 
+# What the training log keeps of SB3's per-iteration values: D, Q, T, beta, the weights, the rewards, the critic.
+TRAINING_LOG_KEYS = (
+    "train/disc_acc_expert", "train/disc_acc_gen", "train/posterior_log_likelihood", "train/transition_nll",
+    "train/transition_kl", "train/beta", "train/importance_weight_mean", "train/importance_weight_clipped_share",
+    "rollout/disc_reward_mean", "rollout/mi_reward_mean", "train/value_loss", "train/explained_variance",
+)  # fmt: skip
+
+
+def training_log(monitor_dir: str, parts: list[dict[str, Any]] | None = None) -> dict[str, list]:
+    """
+    SB3's values of each training iteration (``progress.csv`` of each process, ``TRAINING_LOG_KEYS``) against the
+    env steps done, for finding what the loop did around a dip in the learning curve; ``{}`` if none were logged.
+    """
+    import pandas as pd
+
+    frames = []
+    for part in parts or [{"monitor_dir": ".", "until_timesteps": float("inf")}]:
+        path = Path(monitor_dir) / part["monitor_dir"] / "progress.csv"
+        if path.is_file() and path.stat().st_size:
+            frame = pd.read_csv(path)
+            frames.append(frame[frame["time/total_timesteps"] <= part["until_timesteps"]])
+    if not frames:
+        return {}
+    log = pd.concat(frames).sort_values("time/total_timesteps")
+    keys = [key for key in TRAINING_LOG_KEYS if key in log]
+    rounded = lambda column: [None if pd.isna(v) else round(float(v), 5) for v in log[column]]  # noqa: E731
+    return {"timesteps": [int(t) for t in log["time/total_timesteps"]], **{key: rounded(key) for key in keys}}
+
+
 def train_with_checkpoints(
     method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], folder: Path, every: int
 ) -> tuple[Any, Any, dict[str, Any], dict[str, Any]]:
@@ -150,7 +179,7 @@ def train_with_checkpoints(
     """
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from sb3_hgail.baselines import LEARNERS, build_learner
+    from sb3_hgail.baselines import LEARNERS, build_learner, log_to_csv
 
     folder.mkdir(parents=True, exist_ok=True)
     progress_path, model_path = folder / "progress.json", folder / "model.zip"
@@ -165,6 +194,7 @@ def train_with_checkpoints(
         if isinstance(env, VecNormalize):
             env = VecNormalize.load(str(statistics_path), env.venv)
         model = LEARNERS[method].load(model_path, env=env)
+    log_to_csv(model, str(folder / part["monitor_dir"]))
     while progress["timesteps"] < timesteps:
         start = time.perf_counter()
         model.learn(min(every, timesteps - progress["timesteps"]), reset_num_timesteps=model.num_timesteps == 0)
@@ -208,7 +238,7 @@ def run(
         else:
             env, hyperparameters = make_task(task, seed, overrides, monitor_dir, method)
             start = time.perf_counter()
-            model = train_method(method, task, env, seed, timesteps, dict(hyperparameters))
+            model = train_method(method, task, env, seed, timesteps, dict(hyperparameters), log_dir=monitor_dir)
             train_seconds, parts = time.perf_counter() - start, None
         saved = method == "hgail" and model_path is not None
         if saved:
@@ -216,6 +246,7 @@ def run(
             save_statistics(model, model_path)  # a VecNormalize model acts through them (the latent plots)
         peak_memory_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # before reading the curve
         curve = None if method in OFFLINE_METHODS else learning_curve(monitor_dir, timesteps, parts=parts)
+        log = training_log(monitor_dir, parts) if method in LEARNERS else None
     return {
         "method": method,
         "task": task,
@@ -231,6 +262,7 @@ def run(
         **evaluate(model, task, n_eval, seed=10_000 + seed),
         **(subtasks(model, task, n_eval, seed=20_000 + seed) if hasattr(model, "transition") else {}),
         **({} if curve is None else {"curve": curve}),
+        **({} if not log else {"training_log": log}),
         **({"model": str(model_path)} if saved else {}),
     }
 

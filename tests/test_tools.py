@@ -161,6 +161,11 @@ def test_single_runs_write_their_own_files_and_merge_into_the_grid_results(tmp_p
     unit = json.loads((tmp_path / "runs" / "MountainToyCar-v1-hgail-seed0.json").read_text())
     assert unit["command"].startswith("python -m sb3_hgail.benchmark run --task MountainToyCar-v1")
     assert unit["method"] == "hgail" and unit["timesteps"] == 64 and "sb3-hgail" in unit["versions"]
+    # Each training iteration's D, Q, T and beta, to read beside the learning curve.
+    log = unit["training_log"]
+    assert log["timesteps"][-1] == 64 and np.all(np.diff(log["timesteps"]) > 0)
+    assert {"train/beta", "train/disc_acc_expert", "train/transition_kl"} <= set(log)
+    assert all(len(values) == len(log["timesteps"]) for values in log.values())
     benchmark_main(["merge", "--task", "MountainToyCar-v1", "--out", str(tmp_path)])
     report = json.loads((tmp_path / "MountainToyCar-v1.json").read_text())
     assert {r["method"] for r in report["runs"]} == {"hgail", "ppo"} and "hgail_over_ppo_time_ratio" in report["summary"]
@@ -222,6 +227,8 @@ def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_p
     assert [(p["from_timesteps"], p["until_timesteps"]) for p in progress["parts"]] == [(0, 64), (64, 128)]
     unit = json.loads((tmp_path / "runs" / f"MountainToyCar-v1-{method}-seed0.json").read_text())
     assert unit["timesteps"] == 128 and unit["train_seconds"] == pytest.approx(progress["train_seconds"])
+    steps = unit["training_log"]["timesteps"]
+    assert steps[-1] == 128 and min(steps) <= 64 < max(steps) and np.all(np.diff(steps) > 0), "both processes, in order"
     assert (HierGAIL if method == "hgail" else PPO).load(folder / "model.zip").num_timesteps == 128
 
 
