@@ -64,6 +64,9 @@ def build_parser() -> argparse.ArgumentParser:
         type=Path,
         help="checkpoint the expert's training (model and replay buffer) there, and resume from it when run again",
     )
+    make.add_argument(
+        "--checkpoint-every", type=int, default=50_000, help="env steps between checkpoints (default: %(default)s)"
+    )
     make.add_argument("--episodes", type=int, default=60, help="successful episodes to keep (default: 60)")
     make.add_argument("--max-attempts", type=int, help="most episodes to record (default: 3 x --episodes)")
     make.add_argument("--seed", type=int, default=0, help="training seed; episode i is reset with seed + i (default: 0)")
@@ -115,6 +118,7 @@ def run_make(args: argparse.Namespace, command: str) -> None:
             max_attempts=args.max_attempts,
             overrides=_overrides(args.hyperparams),
             checkpoint_dir=args.checkpoint_dir,
+            checkpoint_every=args.checkpoint_every,
             command=command,
             progress_bar=not args.no_progress,
         )

@@ -56,6 +56,7 @@ def solved_expert(
     max_timesteps: int | None = None,
     overrides: dict[str, Any] | None = None,
     checkpoint_dir: str | os.PathLike | None = None,
+    checkpoint_every: int = 50_000,
     progress_bar: bool = True,
 ) -> tuple[BaseAlgorithm, ExpertInfo]:
     """
@@ -71,6 +72,7 @@ def solved_expert(
     :param max_timesteps: the most steps in all; ``None`` is four times the first budget
     :param overrides: constructor arguments that replace the zoo's
     :param checkpoint_dir: checkpoint the first training there, and resume it from there (see ``train_expert``)
+    :param checkpoint_every: env steps between checkpoints
     :param progress_bar: show SB3's progress bar while training
     :return: the expert and its provenance, evaluation included (success rate may stay below 1 at the cap)
     """
@@ -81,6 +83,7 @@ def solved_expert(
         seed=seed,
         overrides=overrides,
         checkpoint_dir=checkpoint_dir,
+        checkpoint_every=checkpoint_every,
         progress_bar=progress_bar,
     )
     first = info.timesteps
@@ -119,6 +122,7 @@ def make_demonstrations(
     max_attempts: int | None = None,
     overrides: dict[str, Any] | None = None,
     checkpoint_dir: str | os.PathLike | None = None,
+    checkpoint_every: int = 50_000,
     command: str = "",
     progress_bar: bool = True,
 ) -> Path:
@@ -140,6 +144,7 @@ def make_demonstrations(
     :param max_attempts: the most episodes to record; ``None`` is ``3 * n_episodes``
     :param overrides: constructor arguments of a trained expert that replace the zoo's
     :param checkpoint_dir: checkpoint a trained expert there and resume it from there
+    :param checkpoint_every: env steps between its checkpoints (an earlier one is a weaker expert, ``expert_path``)
     :param command: the command line that asked for this, written in the manifest
     :param progress_bar: show progress bars while training and recording
     :return: the demonstration folder
@@ -159,6 +164,7 @@ def make_demonstrations(
             eval_episodes=eval_episodes,
             overrides=overrides,
             checkpoint_dir=checkpoint_dir,
+            checkpoint_every=checkpoint_every,
             progress_bar=progress_bar,
         )
         zip_path = save_expert(model, info, out / "experts" / expert_file_name(env_id, info.algo))
