@@ -76,3 +76,10 @@ benchmark-fetch: $(STAMP)
 	  $(FETCH_RUN) --method cvae_t2m --seed $$seed || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task FetchPickAndPlaceFlat-v1
+	# HierGAIL's cost over PPO's: a quarter of the budget, the two side by side with nothing else running.
+	$(PY) -m sb3_hgail.benchmark --task FetchPickAndPlaceFlat-v1 --seeds 1 --method hgail --ppo --workers 2 \
+	  --tag=-cost --timesteps 307200 --hyperparams '{"save_demonstrations": false}'
+	for seed in 0 1 2; do \
+	  $(PY) -m sb3_hgail.diagnose results/models/FetchPickAndPlaceFlat-v1-hgail-seed$$seed.zip --env FetchPickAndPlaceFlat-v1 \
+	    > results/diagnose/FetchPickAndPlaceFlat-v1-hgail-seed$$seed.json || exit 1; \
+	done
