@@ -81,8 +81,7 @@ def load(
             )
         env_id = env_id or source_env_id
         trajectories, where = _read_bundled(source_env_id)
-    elif is_minari_dataset(source) or (isinstance(source, str) and not os.path.exists(source) and is_local_dataset_id(source)):
-        dataset = source if is_minari_dataset(source) else load_local_dataset(source)
+    elif (dataset := _minari_dataset(source)) is not None:
         trajectories, where = from_minari(dataset), f"Minari dataset {dataset.id}"
         # Without an env, the spaces the dataset records are the ones to check against.
         observation_space = observation_space or (None if env_id else dataset.observation_space)
@@ -132,6 +131,15 @@ def clip_actions(trajectory: Trajectory, label: str, action_space: spaces.Box) -
         float(np.abs(acts - clipped).max()),
     )
     return dataclasses.replace(trajectory, acts=clipped)
+
+
+def _minari_dataset(source: Any) -> Any:
+    """``source`` as a Minari dataset: itself if it is one, the local dataset it names, else ``None``."""
+    if is_minari_dataset(source):
+        return source
+    if isinstance(source, str) and not os.path.exists(source) and is_local_dataset_id(source):
+        return load_local_dataset(source)
+    return None
 
 
 def _is_env_id(source: str) -> bool:
