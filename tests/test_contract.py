@@ -498,6 +498,23 @@ def test_train_transition_fits_the_labelled_demonstrations(toy_car_demos):
     assert model.beta == 0.0
 
 
+def test_sampled_labels_are_fresh_draws_from_the_posterior(toy_car_demos):
+    """transition_labels="sample" takes eq. (5)'s expectation under Q by drawing the labels, "mean" takes Q's mean."""
+    model = quiet(tiny_model(demos=toy_car_demos, transition_labels="sample"))
+    model.posterior = ActionLabels()  # mean +-1, std 1
+    means = model.posterior(*model._expert_tensors()).mean
+    _, first, previous = model._transition_inputs()
+    _, second, _ = model._transition_inputs()
+    assert not th.equal(first, second)
+    assert (first - means).std().item() == pytest.approx(1.0, abs=0.05)
+    inside = ~th.as_tensor(model.expert.episode_starts)
+    assert th.equal(previous[inside], first.roll(1, dims=0)[inside])
+    model.transition_labels = "mean"
+    assert th.equal(model._transition_inputs()[1], means)
+    with pytest.raises(ValueError, match="transition_labels='median'"):
+        tiny_model(demos=toy_car_demos, transition_labels="median")
+
+
 def test_beta_rises_while_kl_exceeds_i_c_and_falls_to_zero_below_it(toy_car_demos):
     model = quiet(tiny_model(demos=toy_car_demos, kl_limit=0.0, beta_lr=0.5))
     model.posterior = ActionLabels()

@@ -43,6 +43,7 @@ from sb3_hgail.hgail.wrapper import LatentSlotVecEnv, TaskTransitionVecEnv
 
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
 POSTERIOR_WEIGHTINGS = ("none", "importance")
+TRANSITION_LABELS = ("mean", "sample")
 
 POSITIVE, NON_NEGATIVE = Range(0, open_low=True), Range(0)
 AT_LEAST_ONE, COUNT = Range(1, integer=True), Range(0, integer=True)
@@ -98,6 +99,8 @@ class HierGAIL(PPO):
     :param max_importance_weight: clip of the self-normalised importance weights w_t of eq. (3)
     :param posterior_weighting: how Q's log-likelihood is weighted over the rollout: ``"importance"`` by w_t, as
         the L_I of eq. (3)-(4) that Q maximises, or ``"none"``, a plain mean
+    :param transition_labels: the sub-task labels c_hat_t that T learns from in eq. (5): ``"sample"`` draws them from
+        Q(. | s_t, a_t), the expectation of eq. (5), afresh each iteration, or ``"mean"``, Q's mean
     :param disc_lr: learning rate of the discriminator D
     :param disc_gradient_penalty: weight of D's gradient penalty (:func:`~sb3_hgail.hgail.losses.gradient_penalty`);
         0 trains D on eq. (1) alone
@@ -139,6 +142,7 @@ class HierGAIL(PPO):
         beta_lr: float = 0.01,
         max_importance_weight: float = 10.0,
         posterior_weighting: str = "none",
+        transition_labels: str = "mean",
         disc_lr: float = 3e-4,
         disc_gradient_penalty: float = 0.0,
         disc_input_noise: float = 0.0,
@@ -183,6 +187,9 @@ class HierGAIL(PPO):
                 f"posterior_weighting={posterior_weighting!r} is not supported; expected one of {POSTERIOR_WEIGHTINGS}"
             )
         self.posterior_weighting = posterior_weighting
+        if transition_labels not in TRANSITION_LABELS:
+            raise ValueError(f"transition_labels={transition_labels!r} is not supported; expected one of {TRANSITION_LABELS}")
+        self.transition_labels = transition_labels
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_gradient_penalty, self.disc_input_noise = disc_gradient_penalty, disc_input_noise
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
@@ -437,10 +444,11 @@ class HierGAIL(PPO):
         self._train_transition(self.transition_batch_size)
 
     def _transition_inputs(self) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
-        """Demonstration states, their labels c_hat_t = mean of Q, and c_hat_{t-1} within each episode."""
+        """Demonstration states, their labels c_hat_t from Q (see ``transition_labels``), and c_hat_{t-1} in each episode."""
         states, actions = self._expert_tensors()
         with th.no_grad():
-            labels = self.posterior(states, actions).mean
+            posterior = self.posterior(states, actions)
+            labels = posterior.sample() if self.transition_labels == "sample" else posterior.mean
         previous = labels.roll(1, dims=0)
         # The label before an episode's first step is a fresh c_{-1}, never the end of the episode before.
         starts = th.as_tensor(self.expert.episode_starts, device=self.device)
