@@ -226,15 +226,19 @@ def test_shipped_manifests_match_the_shipped_files(env_id):
     assert json.loads(expert_zip.with_suffix(".json").read_text())["algo"] == manifest["expert"]["algo"]
 
 
-def test_the_weak_experts_set_is_longer_and_swings_more_than_the_shipped_one():
-    """The second set of the continuous car: an early checkpoint of its SAC expert, slower to the goal."""
-    folder = paths.data_path("demos") / "weak" / "MountainToyCarContinuous-v1"
-    weak = load(str(folder), "MountainToyCarContinuous-v1")
+@pytest.mark.parametrize(
+    "env_id, timesteps, longer",
+    [("MountainToyCarContinuous-v1", 15_000, 1.5), ("MountainToyCar-v1", 45_000, 1.1)],
+)
+def test_the_weak_experts_set_is_longer_and_swings_more_than_the_shipped_one(env_id, timesteps, longer):
+    """The second set of each car: an early checkpoint of its expert's run, slower to the goal."""
+    folder = paths.data_path("demos") / "weak" / env_id
+    weak = load(str(folder), env_id)
     manifest = verify_manifest(folder, weak)
-    assert manifest["expert"]["timesteps"] == 15_000 and "checkpoint" in manifest["expert"]["hyperparameters"]
+    assert manifest["expert"]["timesteps"] == timesteps and "checkpoint" in manifest["expert"]["hyperparameters"]
     assert all(t.infos[-1]["is_success"] for t in weak)  # every kept episode still reaches the goal
-    good = load("MountainToyCarContinuous-v1")
-    assert np.mean([len(t) for t in weak]) > 1.5 * np.mean([len(t) for t in good])
+    good = load(env_id)
+    assert np.mean([len(t) for t in weak]) > longer * np.mean([len(t) for t in good])
 
     def reversals(trajectories):
         return np.mean([np.sum(np.diff(np.sign(np.diff(t.obs[:, 0]))) != 0) for t in trajectories])
