@@ -5,7 +5,9 @@ What D, Q and T of a trained HierGAIL model do, on its demonstrations and on epi
 
 Prints, as JSON: D's probability of "expert" and its accuracy on the demonstrations and on the agent's steps
 (deterministic episodes, latent carried), Q's log-likelihood of the agent's latents, T's NLL of Q's labels and
-KL(T || r) on the demonstrations against I_c, and beta.
+KL(T || r) on the demonstrations against I_c, and beta. Then the success rate as training acts (latents drawn from
+T, actions from the policy), and with latents drawn but the policy's mode, which tells a training success below the
+evaluation's apart by its cause: T's draws or the policy's.
 """
 
 from __future__ import annotations
@@ -21,6 +23,12 @@ from gymnasium import spaces
 from sb3_hgail.common.expert import reread_expert_data
 from sb3_hgail.hgail.losses import transition_loss
 from sb3_hgail.hgail.networks import marginal
+
+# How training acts, and half-way: latents drawn from T with the policy's mode.
+SAMPLED_ACTING = {
+    "as_in_training": {"deterministic": False},
+    "latents_drawn": {"deterministic": True, "deterministic_latent": False},
+}
 
 
 def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) -> dict[str, float]:
@@ -62,6 +70,12 @@ def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) 
         "transition_kl": float(stats.kl),
         "information_limit": float(model.information_limit),
         "beta": float(model.beta),
+        **{
+            f"success_rate_{name}": float(
+                np.mean([latent_episode(model, env_id, seed + i, **acting)["success"] for i in range(n_episodes)])
+            )
+            for name, acting in SAMPLED_ACTING.items()
+        },
     }
 
 
@@ -72,7 +86,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m sb3_hgail.diagnose", description=__doc__.split("\n\n")[0])
     parser.add_argument("model", help="a saved HierGAIL zip")
     parser.add_argument("--env", required=True, help="env id of its episodes")
-    parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--episodes", type=int, default=10, help="episodes of each way of acting (default: %(default)s)")
     args = parser.parse_args(argv)
     th.set_num_threads(1)
     model = HierGAIL.load(args.model, env=saved_statistics(args.model, args.env))

@@ -15,11 +15,17 @@ import numpy as np
 
 
 def latent_episode(
-    model: Any, env_id: str, seed: int = 0, deterministic: bool = True, frame_size: int | None = None
+    model: Any,
+    env_id: str,
+    seed: int = 0,
+    deterministic: bool = True,
+    frame_size: int | None = None,
+    deterministic_latent: bool | None = None,
 ) -> dict[str, np.ndarray]:
     """
     Run one episode with ``model.predict`` and record states, latents, actions and the env's info; with
     ``frame_size``, also the rendered frames (``rgb_array``, square, before each step and after the last).
+    ``deterministic_latent`` goes to ``HierGAIL.predict`` when given.
     """
     from sb3_hgail.demos.experts import on_raw_observations
 
@@ -31,7 +37,8 @@ def latent_episode(
     record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": [], "phase": []}
     state, start, done = None, np.ones(1, dtype=bool), False
     while not done:
-        action, state = actor.predict(obs, state=state, episode_start=start, deterministic=deterministic)
+        latent = {} if deterministic_latent is None else {"deterministic_latent": deterministic_latent}
+        action, state = actor.predict(obs, state=state, episode_start=start, deterministic=deterministic, **latent)
         start = np.zeros(1, dtype=bool)
         record["observation"].append(np.asarray(obs).ravel())
         record["latent"].append(np.asarray(state).ravel())

@@ -74,6 +74,19 @@ def test_predict_takes_env_observations_and_the_latent_env_goes_through_the_poli
     env.step(actions)
 
 
+def test_deterministic_latent_sets_the_latent_apart_from_the_action(toy_car_demos):
+    """deterministic_latent=False draws c_t from T as training does, while deterministic=True keeps the policy's mode."""
+    model = tiny_model(demos=toy_car_demos, seed=0)
+    obs, state = np.full((64, 1), -0.5, dtype=np.float32), np.zeros((64, 1), dtype=np.float32)
+    mean = model.transition.next_latents(state, obs, True, np.random.default_rng(0))
+    actions, drawn = model.predict(obs, state, deterministic=True, deterministic_latent=False)
+    assert drawn.std() > 0.05 and not np.allclose(drawn, mean)
+    np.testing.assert_array_equal(actions, model.policy.predict(np.concatenate([obs, drawn], 1), deterministic=True)[0])
+    _, at_mean = model.predict(obs, state, deterministic=False, deterministic_latent=True)
+    np.testing.assert_allclose(at_mean, mean)
+    np.testing.assert_allclose(model.predict(obs, state, deterministic=True)[1], mean)
+
+
 def test_full_state_observations_are_refused_by_a_position_only_model(toy_car_demos):
     """(x, v) has the size of (x, c): it must not be read as a position with its latent."""
     model = tiny_model(demos=toy_car_demos)

@@ -239,8 +239,8 @@ class NormalizedExpert:
         if self.vec_normalize is None:
             raise ValueError("NormalizedExpert needs a model trained (or loaded) with its VecNormalize statistics")
 
-    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
-        return self.model.predict(self.vec_normalize.normalize_obs(observation), state, episode_start, deterministic)
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True, **kwargs):
+        return self.model.predict(self.vec_normalize.normalize_obs(observation), state, episode_start, deterministic, **kwargs)
 
     def __call__(self, observation, state, episode_start):
         return self.predict(observation, state, episode_start)

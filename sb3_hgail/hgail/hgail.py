@@ -492,6 +492,7 @@ class HierGAIL(PPO):
         state: np.ndarray | None = None,
         episode_start: np.ndarray | None = None,
         deterministic: bool = False,
+        deterministic_latent: bool | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
         """
         Act on env observations s_t and return ``(actions, latents)``; pass the latents back as ``state``.
@@ -507,6 +508,8 @@ class HierGAIL(PPO):
         :param episode_start: ``(n_envs,)`` flags of the envs whose episode begins with this observation; they
             start from a fresh c_{-1} whatever ``state`` says
         :param deterministic: act with T's mean latent (from c_{-1} = 0) and the policy's mode
+        :param deterministic_latent: for the latent alone, T's mean (``True``) or a draw as in training (``False``),
+            whatever ``deterministic`` says of the actions; ``None`` follows ``deterministic``
         :return: the actions and the latents c_t, the ``state`` to pass to the next call
         :raises ValueError: if an argument does not fit the env's states or the batch, or holds NaN
         """
@@ -514,13 +517,14 @@ class HierGAIL(PPO):
         if self.state_normalizer is not None:
             states = self.state_normalizer(states)
         n = len(states)
-        previous = self._previous_latents(state, n, single, deterministic)
+        mean_latent = deterministic if deterministic_latent is None else deterministic_latent
+        previous = self._previous_latents(state, n, single, mean_latent)
         if episode_start is not None:
             starts = _episode_starts(episode_start, n, single)
             previous[starts] = initial_latents(
-                int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng, deterministic
+                int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng, mean_latent
             )
-        latents = self.transition.next_latents(previous, states, deterministic, self.latent_rng)
+        latents = self.transition.next_latents(previous, states, mean_latent, self.latent_rng)
         actions, _ = self.policy.predict(np.concatenate([states, latents], axis=1), deterministic=deterministic)
         return (actions[0], latents[0]) if single else (actions, latents)
 
