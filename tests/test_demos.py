@@ -296,3 +296,25 @@ def test_smoke_cli_help_and_inspect(tmp_path, capsys):
 def test_plain_trajectories_in_memory_are_returned_as_given():
     plain = [Trajectory(obs=np.zeros((3, 1), np.float32), acts=np.array([0, 2]), infos=None, terminal=True)]
     assert load(plain, "MountainToyCar-v1") == plain
+
+
+def test_regenerating_without_arguments_asks_for_each_shipped_sets_episodes_and_budget(monkeypatch, tmp_path):
+    """`python -m sb3_hgail.demos` alone remakes the shipped sets: Fetch's 200 episodes, HalfCheetah's 800k expert."""
+    import sb3_hgail.demos.__main__ as demos_main
+
+    asked = {}
+
+    def record_call(env_id, out, **kwargs):
+        asked[env_id] = kwargs
+        raise SystemExit(0)  # stop before anything is trained
+
+    monkeypatch.setattr(demos_main, "make_demonstrations", record_call)
+    for env_id in ("FetchPickAndPlaceFlat-v1", "HalfCheetah-v5", "MountainToyCar-v1"):
+        with pytest.raises(SystemExit):
+            main(["--env", env_id, "--out", str(tmp_path)])
+    assert asked["FetchPickAndPlaceFlat-v1"]["n_episodes"] == 200
+    assert asked["HalfCheetah-v5"]["n_episodes"] == 25 and asked["HalfCheetah-v5"]["n_timesteps"] == 800_000
+    assert asked["MountainToyCar-v1"]["n_timesteps"] is None  # rl-zoo's own budget
+    with pytest.raises(SystemExit):
+        main(["--env", "HalfCheetah-v5", "--algo", "sac", "--out", str(tmp_path)])
+    assert asked["HalfCheetah-v5"]["n_timesteps"] is None  # another expert: its own zoo budget

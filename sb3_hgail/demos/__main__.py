@@ -30,6 +30,8 @@ COMMANDS = ("make", "inspect", "export-minari")
 # so 25 of them weigh a few MB; Fetch's are 50 steps.
 DEFAULT_EPISODES = 60
 BUNDLED_EPISODES = {"FetchPickAndPlaceFlat-v1": 200, "Hopper-v5": 25, "HalfCheetah-v5": 25, "Walker2d-v5": 25}
+# The default expert's budget where the shipped set came from a checkpoint before rl-zoo's budget (docs/demos.md).
+BUNDLED_TIMESTEPS = {"HalfCheetah-v5": 800_000}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -56,7 +58,12 @@ def build_parser() -> argparse.ArgumentParser:
         "the scripted controller for Fetch)",
     )
     make.add_argument("--expert", metavar="ZIP", help="use this SB3 model zip instead of training an expert")
-    make.add_argument("--timesteps", type=int, help="the expert's training budget (default: rl-zoo's)")
+    make.add_argument(
+        "--timesteps",
+        type=int,
+        help="the expert's training budget (default: the shipped set's where it differs from rl-zoo's, "
+        f"{', '.join(f'{env_id} {steps:,}' for env_id, steps in BUNDLED_TIMESTEPS.items())}; rl-zoo's elsewhere)",
+    )
     make.add_argument(
         "--hyperparams",
         type=json.loads,
@@ -119,7 +126,7 @@ def run_make(args: argparse.Namespace, command: str) -> None:
             out,
             expert_path=args.expert,
             algo=args.algo,
-            n_timesteps=args.timesteps,
+            n_timesteps=BUNDLED_TIMESTEPS.get(env_id) if args.timesteps is None and args.algo is None else args.timesteps,
             n_episodes=BUNDLED_EPISODES.get(env_id, DEFAULT_EPISODES) if args.episodes is None else args.episodes,
             seed=args.seed,
             eval_episodes=args.eval_episodes,
