@@ -330,6 +330,23 @@ def test_hierGAIL_refuses_a_multi_discrete_env_at_construction():
         HierGAIL("MlpPolicy", TwoKnobs(), demonstrations=demos, n_steps=16, batch_size=16)
 
 
+def test_transition_std_floor_bounds_the_noise_of_each_drawn_latent_and_survives_save_load(toy_car_demos, tmp_path):
+    model = tiny_model(demos=toy_car_demos, transition_std_floor=0.05)
+    last = [layer for layer in model.transition.net if isinstance(layer, nn.Linear)][-1]
+    with th.no_grad():  # a T that asks for a far sharper draw than any floor allows
+        last.weight.zero_()
+        last.bias.copy_(th.tensor([0.3, -10.0]))
+    states, previous = np.zeros((4000, 1), dtype=np.float32), np.zeros((4000, 1), dtype=np.float32)
+    assert model.transition(th.as_tensor(previous), th.as_tensor(states)).stddev[0].item() == pytest.approx(0.05)
+    drawn = model.transition.next_latents(previous, states, False, np.random.default_rng(0))
+    assert drawn.mean() == pytest.approx(0.3, abs=0.01) and drawn.std() == pytest.approx(0.05, rel=0.05)
+    model.save(tmp_path / "model.zip")
+    assert HierGAIL.load(tmp_path / "model.zip").transition.log_std_min == pytest.approx(math.log(0.05))
+    assert tiny_model(demos=toy_car_demos).transition.log_std_min == LOG_STD_MIN  # the default, exp(-2)
+    with pytest.raises(ValueError, match="transition_std_floor"):
+        tiny_model(demos=toy_car_demos, transition_std_floor=0.0)
+
+
 # The information bottleneck: kl_limit is per latent dimension.
 
 

@@ -61,6 +61,7 @@ HYPERPARAMETER_RANGES = {
     "disc_input_noise": NON_NEGATIVE,
     "posterior_lr": POSITIVE,
     "transition_lr": POSITIVE,
+    "transition_std_floor": POSITIVE,
     "disc_epochs": AT_LEAST_ONE,
     "posterior_epochs": AT_LEAST_ONE,
     "transition_steps": AT_LEAST_ONE,
@@ -101,6 +102,8 @@ class HierGAIL(PPO):
         the L_I of eq. (3)-(4) that Q maximises, or ``"none"``, a plain mean
     :param transition_labels: the sub-task labels c_hat_t that T learns from in eq. (5): ``"sample"`` draws them from
         Q(. | s_t, a_t), the expectation of eq. (5), afresh each iteration, or ``"mean"``, Q's mean
+    :param transition_std_floor: the least std of T, and so the least noise of each latent drawn in training; Q's
+        floor stays exp(-2), which bounds the MI reward
     :param disc_lr: learning rate of the discriminator D
     :param disc_gradient_penalty: weight of D's gradient penalty (:func:`~sb3_hgail.hgail.losses.gradient_penalty`);
         0 trains D on eq. (1) alone
@@ -143,6 +146,7 @@ class HierGAIL(PPO):
         max_importance_weight: float = 10.0,
         posterior_weighting: str = "none",
         transition_labels: str = "mean",
+        transition_std_floor: float = float(np.exp(-2)),
         disc_lr: float = 3e-4,
         disc_gradient_penalty: float = 0.0,
         disc_input_noise: float = 0.0,
@@ -190,6 +194,7 @@ class HierGAIL(PPO):
         if transition_labels not in TRANSITION_LABELS:
             raise ValueError(f"transition_labels={transition_labels!r} is not supported; expected one of {TRANSITION_LABELS}")
         self.transition_labels = transition_labels
+        self.transition_std_floor = transition_std_floor
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_gradient_penalty, self.disc_input_noise = disc_gradient_penalty, disc_input_noise
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
@@ -232,7 +237,9 @@ class HierGAIL(PPO):
     def _setup_model(self) -> None:
         super()._setup_model()
         state_dim = self.state_space.shape[0]
-        self.transition = TaskTransitionModel(state_dim, self.latent_dim, self.aux_net_arch).to(self.device)
+        self.transition = TaskTransitionModel(
+            state_dim, self.latent_dim, self.aux_net_arch, np.log(self.transition_std_floor)
+        ).to(self.device)
         self.posterior = Posterior(state_dim, self.action_space, self.latent_dim, self.aux_net_arch).to(self.device)
         self.discriminator = Discriminator(state_dim, self.action_space, self.aux_net_arch).to(self.device)
         self.transition.optimizer = th.optim.Adam(self.transition.parameters(), lr=self.transition_lr)

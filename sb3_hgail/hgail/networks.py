@@ -38,14 +38,15 @@ def action_input_dim(action_space: spaces.Space) -> int:
 class GaussianHead(nn.Module):
     """An MLP that outputs a diagonal Gaussian; its mean and log-std are both trained by the owner's optimiser."""
 
-    def __init__(self, input_dim: int, latent_dim: int, net_arch: list[int]):
+    def __init__(self, input_dim: int, latent_dim: int, net_arch: list[int], log_std_min: float = LOG_STD_MIN):
         super().__init__()
         self.latent_dim = latent_dim
+        self.log_std_min = log_std_min
         self.net = mlp(input_dim, 2 * latent_dim, net_arch)
 
     def mean_and_std(self, inputs: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
         mean, log_std = self.net(inputs).chunk(2, dim=-1)
-        return mean, log_std.clamp(LOG_STD_MIN, LOG_STD_MAX).exp()
+        return mean, log_std.clamp(self.log_std_min, LOG_STD_MAX).exp()
 
     def distribution(self, inputs: th.Tensor) -> Independent:
         # Argument validation costs more than the network itself at these sizes.
@@ -59,10 +60,11 @@ class TaskTransitionModel(GaussianHead):
     :param observation_dim: size of the flat state s_t
     :param latent_dim: size of the sub-task latent c_t
     :param net_arch: hidden layer sizes
+    :param log_std_min: the floor of its log-std, which bounds how sharply it can draw each c_t
     """
 
-    def __init__(self, observation_dim: int, latent_dim: int, net_arch: list[int]):
-        super().__init__(observation_dim + latent_dim, latent_dim, net_arch)
+    def __init__(self, observation_dim: int, latent_dim: int, net_arch: list[int], log_std_min: float = LOG_STD_MIN):
+        super().__init__(observation_dim + latent_dim, latent_dim, net_arch, log_std_min)
 
     def forward(self, previous_latents: th.Tensor, observations: th.Tensor) -> Independent:
         return self.distribution(th.cat([previous_latents, observations.float()], dim=-1))
@@ -82,7 +84,7 @@ class TaskTransitionModel(GaussianHead):
         x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
         for layer in self._numpy_layers():
             x = layer(x)
-        mean, log_std = x[:, : self.latent_dim], np.clip(x[:, self.latent_dim :], LOG_STD_MIN, LOG_STD_MAX)
+        mean, log_std = x[:, : self.latent_dim], np.clip(x[:, self.latent_dim :], self.log_std_min, LOG_STD_MAX)
         noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
         # The Gaussian's log-density at mean + std * noise.
         log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * self.latent_dim * np.log(2 * np.pi)
