@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test test-slow lint format demos wheel benchmark benchmark-fetch benchmark-mujoco clean
+.PHONY: install demo test test-slow lint format demos wheel benchmark benchmark-fetch benchmark-mujoco benchmark-reliability clean
 
 install: $(STAMP)
 
@@ -59,9 +59,31 @@ benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 5e5 --tag=-500k
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k
+	$(MAKE) benchmark-reliability
 	$(MAKE) benchmark-fetch
 	$(MAKE) benchmark-mujoco
 	$(PY) -m sb3_hgail.results_table results
+
+# Reliability: 10 seeds at 300k steps on each car and each of its demonstration sets, one run at a time, then
+# D, Q and T of the discrete car's dipping seeds, then HierGAIL's cost over PPO's at 300k, side by side with
+# nothing else running (docs/benchmarks.md, "Reliability").
+RELIABILITY := $(PY) -m sb3_hgail.benchmark --seeds 10 --timesteps 3e5 --workers 1 --method hgail
+benchmark-reliability: $(STAMP)
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{"beta_lr": 0.1}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-beta-lr-0.1 \
+	  --hyperparams '{"beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCar-v1"}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{"transition_std_floor": 0.05, "kl_limit": 3.0}'
+	for seed in 4 7; do \
+	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-hgail-seed$$seed.zip --env MountainToyCar-v1 \
+	    --episodes 100 > results/diagnose/MountainToyCar-v1-300k-hgail-seed$$seed.json || exit 1; \
+	done
+	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
+	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	    --tag=-cost-300k || exit 1; \
+	done
 
 # FetchPickAndPlace, one (method, seed) run at a time, each with its own results file in results/runs/. HierGAIL and
 # PPO checkpoint to results/checkpoints/ and the same command resumes them; spread the runs over machines as
