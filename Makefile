@@ -71,11 +71,14 @@ RELIABILITY := $(PY) -m sb3_hgail.benchmark --seeds 10 --timesteps 3e5 --workers
 benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{"beta_lr": 0.1}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-beta-lr-0.1 \
 	  --hyperparams '{"beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{"transition_std_floor": 0.05, "kl_limit": 3.0}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-sampled-labels --hyperparams '{"transition_labels": "sample"}'
 	for seed in 4 7; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-hgail-seed$$seed.zip --env MountainToyCar-v1 \
 	    --episodes 100 > results/diagnose/MountainToyCar-v1-300k-hgail-seed$$seed.json || exit 1; \
