@@ -177,11 +177,12 @@ def test_evaluation_gives_a_vecnormalize_model_the_observations_it_trained_on():
     assert evaluate(model, "Hopper-v5", 1, seed=7)["return_mean"] == pytest.approx(total, rel=1e-5)  # Monitor rounds
 
 
-MUJOCO_TASKS = ["HalfCheetah-v5"]  # Walker2d's and Hopper's experts are still to come (docs/demos.md)
+# The shipped primitive tasks and their experts' algorithms; Walker2d's expert is still to come (docs/demos.md).
+MUJOCO_TASKS = {"HalfCheetah-v5": "ppo", "Hopper-v5": "sac"}
 
 
-@pytest.mark.parametrize("env_id", MUJOCO_TASKS)
-def test_the_shipped_mujoco_demonstrations_are_the_experts_raw_full_episodes(env_id):
+@pytest.mark.parametrize("env_id, algo", MUJOCO_TASKS.items())
+def test_the_shipped_mujoco_demonstrations_are_the_experts_raw_full_episodes(env_id, algo):
     trajectories = load(env_id)
     manifest = verify_manifest(bundled_demos_path(env_id), trajectories)
     assert len(trajectories) == manifest["recording"]["kept"] == 25
@@ -189,13 +190,28 @@ def test_the_shipped_mujoco_demonstrations_are_the_experts_raw_full_episodes(env
     # The env's per-step positions and reward terms are not kept: a few MB a task, not 20.
     assert all(info == {} for t in trajectories for info in t.infos)
     assert sum(f.stat().st_size for f in bundled_demos_path(env_id).iterdir()) < 4e6
-    assert manifest["expert"]["algo"] == "ppo" and manifest["expert"]["evaluation"]["n_episodes"] == 100
+    assert manifest["expert"]["algo"] == algo and manifest["expert"]["evaluation"]["n_episodes"] == 100
     assert manifest["expert"]["evaluation"]["success_rate"] is None  # no goal: the return is the outcome
-    assert manifest["expert"]["vecnormalize_sha256"] == sha256_file(
-        vec_normalize_path(bundled_demos_path(env_id).parent / manifest["expert"]["zip"])
-    )
+    if algo == "ppo":  # rl-zoo trains its MuJoCo PPO under VecNormalize, its SAC without
+        assert manifest["expert"]["vecnormalize_sha256"] == sha256_file(
+            vec_normalize_path(bundled_demos_path(env_id).parent / manifest["expert"]["zip"])
+        )
     for i, trajectory in zip(manifest["recording"]["kept_seeds"], trajectories, strict=True):  # raw, not normalised
         np.testing.assert_allclose(trajectory.obs[0], gym.make(env_id).reset(seed=i)[0], rtol=1e-6)
+
+
+@pytest.mark.parametrize("env_id", MUJOCO_TASKS)
+def test_the_shipped_mujoco_expert_replays_its_first_recorded_steps(env_id):
+    """The expert zip beside the demonstrations is the one that recorded them (its statistics too, where it has them)."""
+    manifest = read_manifest(bundled_demos_path(env_id))
+    model, _ = load_expert(bundled_demos_path(env_id).parent / manifest["expert"]["zip"], manifest["expert"]["algo"])
+    expert, first = acting_expert(model, env_id), load(env_id)[0]
+    env = gym.make(env_id)
+    obs, _ = env.reset(seed=manifest["recording"]["kept_seeds"][0])
+    for t in range(100):
+        action, _ = expert.predict(obs, deterministic=True)
+        np.testing.assert_allclose(action, first.acts[t], rtol=1e-4, atol=1e-5)
+        obs, *_ = env.step(action)
 
 
 def test_a_mujoco_run_is_scored_by_its_return_against_the_experts(tmp_path):
