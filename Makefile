@@ -79,7 +79,7 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{"transition_std_floor": 0.05, "kl_limit": 3.0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-sampled-labels --hyperparams '{"transition_labels": "sample"}'
-	for seed in 4 7; do \
+	for seed in 1 2 4 7 8; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-hgail-seed$$seed.zip --env MountainToyCar-v1 \
 	    --episodes 100 > results/diagnose/MountainToyCar-v1-300k-hgail-seed$$seed.json || exit 1; \
 	done
