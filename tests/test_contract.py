@@ -446,6 +446,12 @@ def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos)
     expected = reward_d + 0.5 * w * log_q
     np.testing.assert_allclose(model._learned_reward(rollout), expected, rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(reward_d, logit, rtol=1e-6)
+    # disc_reward="gail": -log(1 - D), eq. (4) as imitation's GAIL pays it, positive at every step.
+    model.disc_reward = "gail"
+    np.testing.assert_allclose(model._learned_reward(rollout), -np.log(1 - d) + 0.5 * w * log_q, rtol=1e-5, atol=1e-6)
+    assert (-np.log(1 - d) > 0).all() and (reward_d < 0).any()
+    with pytest.raises(ValueError, match="disc_reward='log'"):
+        tiny_model(demos=toy_car_demos, disc_reward="log")
 
 
 # The update steps of HierGAIL itself, on fixed batches.

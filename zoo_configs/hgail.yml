@@ -143,6 +143,8 @@ Walker2d-v5:
   vf_coef: 0.871923
   demonstrations: null
   latent_dim: 1
+  # -log(1 - D), eq. (4): the task ends in a fall, and a negative r_D would pay for falling at once.
+  disc_reward: "gail"
   mi_coef: 0.1
   kl_limit: 2.0
   transition_steps: 5
@@ -172,6 +174,8 @@ Hopper-v5:
   vf_coef: 0.835671
   demonstrations: null
   latent_dim: 1
+  # -log(1 - D), eq. (4): the task ends in a fall, and a negative r_D would pay for falling at once.
+  disc_reward: "gail"
   mi_coef: 0.1
   kl_limit: 2.0
   transition_steps: 5

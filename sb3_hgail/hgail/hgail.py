@@ -29,6 +29,7 @@ from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of
 from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.common.validation import Range, check_hyperparameters, check_layer_sizes
 from sb3_hgail.hgail.losses import (
+    DISC_REWARDS,
     discriminator_loss,
     discriminator_reward,
     gradient_penalty,
@@ -104,6 +105,9 @@ class HierGAIL(PPO):
         Q(. | s_t, a_t), the expectation of eq. (5), afresh each iteration, or ``"mean"``, Q's mean
     :param transition_std_floor: the least std of T, and so the least noise of each latent drawn in training; Q's
         floor stays exp(-2), which bounds the MI reward
+    :param disc_reward: the form of r_D (:func:`~sb3_hgail.hgail.losses.discriminator_reward`): ``"logit"``,
+        log D - log(1 - D), for tasks that end at a goal, or ``"gail"``, -log(1 - D) as eq. (4), for tasks that end in
+        a fall
     :param disc_lr: learning rate of the discriminator D
     :param disc_gradient_penalty: weight of D's gradient penalty (:func:`~sb3_hgail.hgail.losses.gradient_penalty`);
         0 trains D on eq. (1) alone
@@ -145,6 +149,7 @@ class HierGAIL(PPO):
         beta_lr: float = 0.01,
         max_importance_weight: float = 10.0,
         posterior_weighting: str = "none",
+        disc_reward: str = "logit",
         transition_labels: str = "mean",
         transition_std_floor: float = float(np.exp(-2)),
         disc_lr: float = 3e-4,
@@ -194,6 +199,9 @@ class HierGAIL(PPO):
         if transition_labels not in TRANSITION_LABELS:
             raise ValueError(f"transition_labels={transition_labels!r} is not supported; expected one of {TRANSITION_LABELS}")
         self.transition_labels = transition_labels
+        if disc_reward not in DISC_REWARDS:
+            raise ValueError(f"disc_reward={disc_reward!r} is not supported; expected one of {DISC_REWARDS}")
+        self.disc_reward = disc_reward
         self.transition_std_floor = transition_std_floor
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_gradient_penalty, self.disc_input_noise = disc_gradient_penalty, disc_input_noise
@@ -436,7 +444,7 @@ class HierGAIL(PPO):
     def _learned_reward(self, rollout: dict[str, th.Tensor]) -> np.ndarray:
         """r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t), eq. (3)-(4)."""
         states, actions, latents = rollout["states"], rollout["actions"], rollout["latents"]
-        reward_d = discriminator_reward(self.discriminator(states, actions))
+        reward_d = discriminator_reward(self.discriminator(states, actions), self.disc_reward)
         reward_mi = rollout["weights"] * self.posterior(states, actions).log_prob(latents)
         reward = reward_d + self.mi_coef * reward_mi
         self.logger.record("rollout/learned_reward_mean", reward.mean().item())

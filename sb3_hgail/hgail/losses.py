@@ -35,12 +35,18 @@ def gradient_penalty(logits: Callable[[th.Tensor], th.Tensor], expert_inputs: th
     return ((grad.norm(dim=-1) - 1) ** 2).mean()
 
 
-def discriminator_reward(logits: th.Tensor) -> th.Tensor:
+DISC_REWARDS = ("logit", "gail")
+
+
+def discriminator_reward(logits: th.Tensor, form: str = "logit") -> th.Tensor:
     """
-    r_D = log D - log(1 - D), which is the logit itself. It is negative where the agent looks unlike
+    r_D from D's logits. ``"logit"``: log D - log(1 - D), the logit itself, negative where the agent looks unlike
     the expert, so it does not pay the agent for making an episode last (the toy cars end at the goal).
+    ``"gail"``: -log(1 - D), what the policy's term of eq. (4) minimises and imitation's GAIL pays, positive at
+    every step, so it pays for every step survived, which tasks that end in a fall (Hopper, Walker2d) need: under
+    the logit an agent that looks unlike the expert gains by falling at once.
     """
-    return logits
+    return logits if form == "logit" else F.softplus(logits)
 
 
 def posterior_loss(posterior: Distribution, latents: th.Tensor, weights: th.Tensor | None = None) -> th.Tensor:
