@@ -85,6 +85,8 @@ def test_deterministic_latent_sets_the_latent_apart_from_the_action(toy_car_demo
     _, at_mean = model.predict(obs, state, deterministic=False, deterministic_latent=True)
     np.testing.assert_allclose(at_mean, mean)
     np.testing.assert_allclose(model.predict(obs, state, deterministic=True)[1], mean)
+    starts = np.ones(64, dtype=bool)  # fresh c_{-1}: drawn too, not its mean 0
+    assert model.predict(obs, state, episode_start=starts, deterministic=True, deterministic_latent=False)[1].std() > 0.3
 
 
 def test_full_state_observations_are_refused_by_a_position_only_model(toy_car_demos):
@@ -339,6 +341,7 @@ def test_transition_std_floor_bounds_the_noise_of_each_drawn_latent_and_survives
     states, previous = np.zeros((4000, 1), dtype=np.float32), np.zeros((4000, 1), dtype=np.float32)
     assert model.transition(th.as_tensor(previous), th.as_tensor(states)).stddev[0].item() == pytest.approx(0.05)
     drawn = model.transition.next_latents(previous, states, False, np.random.default_rng(0))
+    assert drawn.dtype == np.float32 and model.get_env().reset().dtype == np.float32
     assert drawn.mean() == pytest.approx(0.3, abs=0.01) and drawn.std() == pytest.approx(0.05, rel=0.05)
     model.save(tmp_path / "model.zip")
     assert HierGAIL.load(tmp_path / "model.zip").transition.log_std_min == pytest.approx(math.log(0.05))
@@ -449,7 +452,7 @@ def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos)
     # disc_reward="gail": -log(1 - D), eq. (4) as imitation's GAIL pays it, positive at every step.
     model.disc_reward = "gail"
     np.testing.assert_allclose(model._learned_reward(rollout), -np.log(1 - d) + 0.5 * w * log_q, rtol=1e-5, atol=1e-6)
-    assert (-np.log(1 - d) > 0).all() and (reward_d < 0).any()
+    assert (model._learned_reward(rollout) - 0.5 * w * log_q > 0).all() and (reward_d < 0).any()
     with pytest.raises(ValueError, match="disc_reward='log'"):
         tiny_model(demos=toy_car_demos, disc_reward="log")
 

@@ -309,12 +309,16 @@ def test_regenerating_without_arguments_asks_for_each_shipped_sets_episodes_and_
         raise SystemExit(0)  # stop before anything is trained
 
     monkeypatch.setattr(demos_main, "make_demonstrations", record_call)
-    for env_id in ("FetchPickAndPlaceFlat-v1", "HalfCheetah-v5", "MountainToyCar-v1"):
+    for env_id in ("FetchPickAndPlaceFlat-v1", "HalfCheetah-v5", "Hopper-v5", "MountainToyCar-v1"):
         with pytest.raises(SystemExit):
             main(["--env", env_id, "--out", str(tmp_path)])
     assert asked["FetchPickAndPlaceFlat-v1"]["n_episodes"] == 200
     assert asked["HalfCheetah-v5"]["n_episodes"] == 25 and asked["HalfCheetah-v5"]["n_timesteps"] == 800_000
+    assert asked["Hopper-v5"]["n_timesteps"] == 300_000
     assert asked["MountainToyCar-v1"]["n_timesteps"] is None  # rl-zoo's own budget
     with pytest.raises(SystemExit):
         main(["--env", "HalfCheetah-v5", "--algo", "sac", "--out", str(tmp_path)])
     assert asked["HalfCheetah-v5"]["n_timesteps"] is None  # another expert: its own zoo budget
+    with pytest.raises(SystemExit):
+        main(["--env", "HalfCheetah-v5", "--algo", "ppo", "--out", str(tmp_path)])
+    assert asked["HalfCheetah-v5"]["n_timesteps"] == 800_000  # the default expert, named

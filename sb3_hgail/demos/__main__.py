@@ -18,7 +18,7 @@ from pathlib import Path
 
 import torch
 
-from sb3_hgail.demos.experts import ALGOS, SCRIPTED
+from sb3_hgail.demos.experts import ALGOS, SCRIPTED, default_expert_algo
 from sb3_hgail.demos.load import BUNDLED_ENV_IDS, DEMOS_ENV_VAR, bundled_demos_root, load
 from sb3_hgail.demos.minari_io import datasets_root, default_dataset_id, export_bundled
 from sb3_hgail.demos.pipeline import make_demonstrations
@@ -126,7 +126,7 @@ def run_make(args: argparse.Namespace, command: str) -> None:
             out,
             expert_path=args.expert,
             algo=args.algo,
-            n_timesteps=BUNDLED_TIMESTEPS.get(env_id) if args.timesteps is None and args.algo is None else args.timesteps,
+            n_timesteps=_budget(args, env_id),
             n_episodes=BUNDLED_EPISODES.get(env_id, DEFAULT_EPISODES) if args.episodes is None else args.episodes,
             seed=args.seed,
             eval_episodes=args.eval_episodes,
@@ -138,6 +138,13 @@ def run_make(args: argparse.Namespace, command: str) -> None:
             progress_bar=not args.no_progress,
         )
         print(summarize(load(folder, env_id), name=str(folder)))
+
+
+def _budget(args: argparse.Namespace, env_id: str) -> int | None:
+    """--timesteps, else the shipped set's budget when the expert is the default one, else None (rl-zoo's)."""
+    if args.timesteps is not None or args.expert or args.algo not in (None, default_expert_algo(env_id)):
+        return args.timesteps
+    return BUNDLED_TIMESTEPS.get(env_id)
 
 
 def _overrides(hyperparams: dict | None) -> dict | None:

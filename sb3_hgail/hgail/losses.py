@@ -46,6 +46,8 @@ def discriminator_reward(logits: th.Tensor, form: str = "logit") -> th.Tensor:
     every step, so it pays for every step survived, which tasks that end in a fall (Hopper, Walker2d) need: under
     the logit an agent that looks unlike the expert gains by falling at once.
     """
+    if form not in DISC_REWARDS:
+        raise ValueError(f"disc_reward={form!r} is not supported; expected one of {DISC_REWARDS}")
     return logits if form == "logit" else F.softplus(logits)
 
 

@@ -41,7 +41,7 @@ class GaussianHead(nn.Module):
     def __init__(self, input_dim: int, latent_dim: int, net_arch: list[int], log_std_min: float = LOG_STD_MIN):
         super().__init__()
         self.latent_dim = latent_dim
-        self.log_std_min = log_std_min
+        self.log_std_min = float(log_std_min)  # a NumPy float64 would turn np.clip's float32 latents into float64
         self.net = mlp(input_dim, 2 * latent_dim, net_arch)
 
     def mean_and_std(self, inputs: th.Tensor) -> tuple[th.Tensor, th.Tensor]:
