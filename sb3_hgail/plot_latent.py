@@ -36,8 +36,8 @@ def latent_episode(
     frames = [] if frame_size is None else [env.render()]
     record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": [], "phase": []}
     state, start, done = None, np.ones(1, dtype=bool), False
+    latent = {} if deterministic_latent is None else {"deterministic_latent": deterministic_latent}
     while not done:
-        latent = {} if deterministic_latent is None else {"deterministic_latent": deterministic_latent}
         action, state = actor.predict(obs, state=state, episode_start=start, deterministic=deterministic, **latent)
         start = np.zeros(1, dtype=bool)
         record["observation"].append(np.asarray(obs).ravel())

@@ -235,11 +235,22 @@ def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_p
 def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tmp_path):
     from test_hgail import tiny_model
 
+    import sb3_hgail.plot_latent
     from sb3_hgail.diagnose import diagnose
     from sb3_hgail.diagnose import main as diagnose_main
 
     model = tiny_model(demos=toy_car_demos).learn(128)
-    report = diagnose(model, "MountainToyCar-v1", n_episodes=1)
+    episode, acted = sb3_hgail.plot_latent.latent_episode, []
+
+    def recording_episode(*args, **kwargs):
+        acted.append({k: v for k, v in kwargs.items() if k.startswith("deterministic")})
+        return episode(*args, **kwargs)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(sb3_hgail.plot_latent, "latent_episode", recording_episode)
+        report = diagnose(model, "MountainToyCar-v1", n_episodes=1)
+    # As evaluated, as in training, and with the latents drawn but the policy's mode.
+    assert acted == [{}, {"deterministic": False}, {"deterministic": True, "deterministic_latent": False}]
     assert report["episodes"] == 1 and report["beta"] == model.beta
     assert report["information_limit"] == model.kl_limit * model.latent_dim
     for key in ("disc_expert_probability_on_demonstrations", "disc_expert_probability_on_agent"):

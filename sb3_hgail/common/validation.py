@@ -47,6 +47,12 @@ def check_range(name: str, value: Any, accepted: Range) -> None:
         raise ValueError(f"{name} must be {accepted.describe()}, got {value!r}")
 
 
+def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> None:
+    """Raise a ValueError naming ``name`` and its choices unless ``value`` is one of them."""
+    if value not in choices:
+        raise ValueError(f"{name}={value!r} is not supported; expected one of {choices}")
+
+
 def check_hyperparameters(values: dict[str, Any], ranges: dict[str, Range]) -> None:
     """Check each of ``values`` named in ``ranges``; the first one out of its range raises a ValueError."""
     for name, accepted in ranges.items():

@@ -27,7 +27,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
 from sb3_hgail.common.normalize import StateNormalizer
-from sb3_hgail.common.validation import Range, check_hyperparameters, check_layer_sizes
+from sb3_hgail.common.validation import Range, check_choice, check_hyperparameters, check_layer_sizes
 from sb3_hgail.hgail.losses import (
     DISC_REWARDS,
     discriminator_loss,
@@ -191,17 +191,14 @@ class HierGAIL(PPO):
         self.beta = beta_init
         self.beta_lr = beta_lr
         self.max_importance_weight = max_importance_weight
-        if posterior_weighting not in POSTERIOR_WEIGHTINGS:
-            raise ValueError(
-                f"posterior_weighting={posterior_weighting!r} is not supported; expected one of {POSTERIOR_WEIGHTINGS}"
-            )
-        self.posterior_weighting = posterior_weighting
-        if transition_labels not in TRANSITION_LABELS:
-            raise ValueError(f"transition_labels={transition_labels!r} is not supported; expected one of {TRANSITION_LABELS}")
-        self.transition_labels = transition_labels
-        if disc_reward not in DISC_REWARDS:
-            raise ValueError(f"disc_reward={disc_reward!r} is not supported; expected one of {DISC_REWARDS}")
-        self.disc_reward = disc_reward
+        check_choice("posterior_weighting", posterior_weighting, POSTERIOR_WEIGHTINGS)
+        check_choice("transition_labels", transition_labels, TRANSITION_LABELS)
+        check_choice("disc_reward", disc_reward, DISC_REWARDS)
+        self.posterior_weighting, self.transition_labels, self.disc_reward = (
+            posterior_weighting,
+            transition_labels,
+            disc_reward,
+        )
         self.transition_std_floor = transition_std_floor
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_gradient_penalty, self.disc_input_noise = disc_gradient_penalty, disc_input_noise

@@ -9,6 +9,8 @@ import torch as th
 from torch.distributions import Distribution, kl_divergence
 from torch.nn import functional as F
 
+from sb3_hgail.common.validation import check_choice
+
 
 class DiscriminatorStats(NamedTuple):
     loss: th.Tensor
@@ -46,8 +48,7 @@ def discriminator_reward(logits: th.Tensor, form: str = "logit") -> th.Tensor:
     every step, so it pays for every step survived, which tasks that end in a fall (Hopper, Walker2d) need: under
     the logit an agent that looks unlike the expert gains by falling at once.
     """
-    if form not in DISC_REWARDS:
-        raise ValueError(f"disc_reward={form!r} is not supported; expected one of {DISC_REWARDS}")
+    check_choice("disc_reward", form, DISC_REWARDS)
     return logits if form == "logit" else F.softplus(logits)
 
 
