@@ -554,6 +554,22 @@ def test_sampled_labels_are_fresh_draws_from_the_posterior(toy_car_demos):
         tiny_model(demos=toy_car_demos, transition_labels="median")
 
 
+def test_previous_latent_noise_perturbs_only_the_c_hat_t_minus_1_that_t_learns_from(toy_car_demos):
+    """T reads c_hat_{t-1} off by N(0, noise^2), as it reads its own draws in acting; its labels c_hat_t stay Q's."""
+    for noise in (0.0, 0.3):
+        model = quiet(tiny_model(demos=toy_car_demos, previous_latent_noise=noise))
+        model.posterior = ActionLabels()
+        inside = ~th.as_tensor(model.expert.episode_starts)
+        means = model.posterior(*model._expert_tensors()).mean
+        _, labels, previous = model._transition_inputs()
+        assert th.equal(labels, means)
+        offset = (previous - labels.roll(1, dims=0))[inside]
+        assert offset.std().item() == pytest.approx(noise, abs=0.02)
+        assert offset.mean().item() == pytest.approx(0.0, abs=0.02)
+    with pytest.raises(ValueError, match="previous_latent_noise"):
+        tiny_model(demos=toy_car_demos, previous_latent_noise=-0.1)
+
+
 def test_beta_rises_while_kl_exceeds_i_c_and_falls_to_zero_below_it(toy_car_demos):
     model = quiet(tiny_model(demos=toy_car_demos, kl_limit=0.0, beta_lr=0.5))
     model.posterior = ActionLabels()

@@ -63,6 +63,7 @@ HYPERPARAMETER_RANGES = {
     "posterior_lr": POSITIVE,
     "transition_lr": POSITIVE,
     "transition_std_floor": POSITIVE,
+    "previous_latent_noise": NON_NEGATIVE,
     "disc_epochs": AT_LEAST_ONE,
     "posterior_epochs": AT_LEAST_ONE,
     "transition_steps": AT_LEAST_ONE,
@@ -105,6 +106,8 @@ class HierGAIL(PPO):
         Q(. | s_t, a_t), the expectation of eq. (5), afresh each iteration, or ``"mean"``, Q's mean
     :param transition_std_floor: the least std of T, and so the least noise of each latent drawn in training; Q's
         floor stays exp(-2), which bounds the MI reward
+    :param previous_latent_noise: std of the Gaussian noise added to each c_hat_{t-1} that T learns from (eq. 5), as
+        in acting T reads its own draws, each off by at least ``transition_std_floor``; 0 gives T Q's labels as they are
     :param disc_reward: the form of r_D (:func:`~sb3_hgail.hgail.losses.discriminator_reward`): ``"logit"``,
         log D - log(1 - D), for tasks that end at a goal, or ``"gail"``, -log(1 - D) as eq. (4), for tasks that end in
         a fall
@@ -152,6 +155,7 @@ class HierGAIL(PPO):
         disc_reward: str = "logit",
         transition_labels: str = "mean",
         transition_std_floor: float = float(np.exp(-2)),
+        previous_latent_noise: float = 0.0,
         disc_lr: float = 3e-4,
         disc_gradient_penalty: float = 0.0,
         disc_input_noise: float = 0.0,
@@ -199,7 +203,7 @@ class HierGAIL(PPO):
             transition_labels,
             disc_reward,
         )
-        self.transition_std_floor = transition_std_floor
+        self.transition_std_floor, self.previous_latent_noise = transition_std_floor, previous_latent_noise
         self.disc_lr, self.posterior_lr, self.transition_lr = disc_lr, posterior_lr, transition_lr
         self.disc_gradient_penalty, self.disc_input_noise = disc_gradient_penalty, disc_input_noise
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
@@ -302,9 +306,11 @@ class HierGAIL(PPO):
         self.logger.record("pretrain/cvae_loss_first", losses[0])
         self.logger.record("pretrain/cvae_loss_last", losses[-1])
         # In rounds of transition_steps, each with its dual step on beta, as in training; the last may be shorter.
+        # Q does not change meanwhile, so its mean labels are computed once (its draws come afresh each round).
+        labels = self._transition_labels() if self.transition_labels == "mean" else None
         for done in range(0, self.pretrain_transition_steps, self.transition_steps):
             steps = min(self.transition_steps, self.pretrain_transition_steps - done)
-            self._train_transition(self.pretrain_transition_batch_size, steps)
+            self._train_transition(self.pretrain_transition_batch_size, steps, labels)
         self.pretrained = True
 
     def learn(
@@ -455,18 +461,28 @@ class HierGAIL(PPO):
         super().train()
         self._train_transition(self.transition_batch_size)
 
-    def _transition_inputs(self) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
-        """Demonstration states, their labels c_hat_t from Q (see ``transition_labels``), and c_hat_{t-1} in each episode."""
+    def _transition_inputs(self, labels: th.Tensor | None = None) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+        """Demonstration states, their labels c_hat_t (``labels``, or Q's now) and c_hat_{t-1} in each episode."""
+        labels = self._transition_labels() if labels is None else labels
+        return self._expert_tensors()[0], labels, self._previous_labels(labels)
+
+    def _transition_labels(self) -> th.Tensor:
+        """The labels c_hat_t of the demonstration steps, from Q (see ``transition_labels``)."""
         states, actions = self._expert_tensors()
         with th.no_grad():
             posterior = self.posterior(states, actions)
-            labels = posterior.sample() if self.transition_labels == "sample" else posterior.mean
+            return posterior.sample() if self.transition_labels == "sample" else posterior.mean
+
+    def _previous_labels(self, labels: th.Tensor) -> th.Tensor:
+        """c_hat_{t-1} of each demonstration step: the label before it in its episode, perturbed by ``previous_latent_noise``."""
         previous = labels.roll(1, dims=0)
+        if self.previous_latent_noise > 0:
+            previous = previous + self.previous_latent_noise * th.randn_like(previous)
         # The label before an episode's first step is a fresh c_{-1}, never the end of the episode before.
         starts = th.as_tensor(self.expert.episode_starts, device=self.device)
         fresh = initial_latents(int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng)
         previous[starts] = th.as_tensor(fresh, device=self.device)
-        return states, labels, previous
+        return previous
 
     @property
     def information_limit(self) -> float:
@@ -476,9 +492,12 @@ class HierGAIL(PPO):
         """
         return self.kl_limit * self.latent_dim
 
-    def _train_transition(self, batch_size: int | None, steps: int | None = None) -> None:
-        """``steps`` (default ``transition_steps``) gradient steps on T's Lagrangian, then one dual step on beta."""
-        states, labels, previous = self._transition_inputs()
+    def _train_transition(self, batch_size: int | None, steps: int | None = None, labels: th.Tensor | None = None) -> None:
+        """
+        ``steps`` (default ``transition_steps``) gradient steps on T's Lagrangian, then one dual step on beta, on
+        ``labels`` of the demonstrations if given, else on Q's now.
+        """
+        states, labels, previous = self._transition_inputs(labels)
         r = marginal(self.latent_dim, self.device)
         i_c = self.information_limit
         for _ in range(self.transition_steps if steps is None else steps):
