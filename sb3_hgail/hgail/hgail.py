@@ -474,7 +474,7 @@ class HierGAIL(PPO):
             return posterior.sample() if self.transition_labels == "sample" else posterior.mean
 
     def _previous_labels(self, labels: th.Tensor) -> th.Tensor:
-        """c_hat_{t-1} of each demonstration step: the label before it in its episode, perturbed by ``previous_latent_noise``."""
+        """c_hat_{t-1} of each demonstration step: the label before it in its episode, off by ``previous_latent_noise``."""
         previous = labels.roll(1, dims=0)
         if self.previous_latent_noise > 0:
             previous = previous + self.previous_latent_noise * th.randn_like(previous)
