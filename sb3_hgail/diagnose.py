@@ -5,7 +5,7 @@ What D, Q and T of a trained HierGAIL model do, on its demonstrations and on epi
 
 Prints, as JSON: D's probability of "expert" and its accuracy on the demonstrations and on the agent's steps
 (deterministic episodes, latent carried), Q's log-likelihood of the agent's latents, T's NLL of Q's labels and
-KL(T || r) on the demonstrations against I_c, and beta. Then the success rate as training acts (latents drawn from
+KL(T || r) on the demonstrations against I_c, beta, and T's gain (``transition_gain``). Then the success rate as training acts (latents drawn from
 T, actions from the policy), and with latents drawn but the policy's mode, which tells a training success below the
 evaluation's apart by its cause: T's draws or the policy's.
 """
@@ -29,6 +29,22 @@ SAMPLED_ACTING = {
     "as_in_training": {"deterministic": False},
     "latents_drawn": {"deterministic": True, "deterministic_latent": False},
 }
+
+
+def transition_gain(model: Any) -> float:
+    """
+    How much of c_{t-1} the mean of T(. | c_{t-1}, s_t) carries into c_t: d mean / d c_{t-1}, averaged over the
+    dimensions and the demonstration steps inside their episodes, at c_{t-1} = the label of the step before.
+    At 1 T copies c_{t-1}, so that in acting the noise of its draws adds up step after step as a random walk;
+    below 1 it pulls each draw back towards what s_t says.
+    """
+    states, labels, _ = model._transition_inputs()
+    inside = ~th.as_tensor(model.expert.episode_starts, device=model.device)
+    previous = labels.roll(1, dims=0)[inside].clone().requires_grad_(True)
+    mean = model.transition(previous, states[inside]).mean
+    # Each row's mean depends on its own c_{t-1} alone, so the gradient of the sum holds each row's diagonal.
+    (grad,) = th.autograd.grad(mean.sum(dim=0), previous, th.eye(model.latent_dim, device=model.device), is_grads_batched=True)
+    return float(th.stack([grad[j, :, j] for j in range(model.latent_dim)]).mean())
 
 
 def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) -> dict[str, float]:
@@ -70,6 +86,7 @@ def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) 
         "transition_kl": float(stats.kl),
         "information_limit": float(model.information_limit),
         "beta": float(model.beta),
+        "transition_gain": transition_gain(model),
         **{
             f"success_rate_{name}": float(
                 np.mean([latent_episode(model, env_id, seed + i, **acting)["success"] for i in range(n_episodes)])

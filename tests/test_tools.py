@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch as th
 from stable_baselines3 import PPO
 
 from sb3_hgail import HierGAIL
@@ -253,6 +254,7 @@ def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tm
     assert acted == [{}, {"deterministic": False}, {"deterministic": True, "deterministic_latent": False}]
     assert report["episodes"] == 1 and report["beta"] == model.beta
     assert report["information_limit"] == model.kl_limit * model.latent_dim
+    assert np.isfinite(report["transition_gain"])
     for key in ("disc_expert_probability_on_demonstrations", "disc_expert_probability_on_agent"):
         assert 0.0 <= report[key] <= 1.0
     assert np.isfinite([report["transition_kl"], report["transition_nll_of_labels"]]).all()
@@ -260,6 +262,31 @@ def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tm
     model.save(tmp_path / "model.zip")
     diagnose_main([str(tmp_path / "model.zip"), "--env", "MountainToyCar-v1", "--episodes", "1"])
     assert json.loads(capsys.readouterr().out)["beta"] == pytest.approx(model.beta)
+
+
+def test_transition_gain_is_how_much_of_the_previous_latent_t_carries_over(toy_car_demos):
+    from test_hgail import tiny_model
+    from torch import nn
+    from torch.distributions import Independent, Normal
+
+    from sb3_hgail.diagnose import transition_gain
+
+    class LinearTransition(nn.Module):
+        """mean = gains * c_{t-1} + a term in s_t and across dimensions that the gain must not count."""
+
+        def __init__(self, gains):
+            super().__init__()
+            self.gains = th.tensor(gains)
+
+        def forward(self, previous, states):
+            others = previous.sum(dim=-1, keepdim=True) - previous  # each row, the other dimensions
+            mean = self.gains * previous + states.sum(dim=-1, keepdim=True) + others**2
+            return Independent(Normal(mean, th.ones_like(mean)), 1)
+
+    for gains, expected in (([1.0], 1.0), ([0.5, 0.0], 0.25), ([0.2, 1.0], 0.6)):
+        model = tiny_model(demos=toy_car_demos, latent_dim=len(gains))
+        model.transition = LinearTransition(gains)
+        assert transition_gain(model) == pytest.approx(expected, abs=1e-6)
 
 
 def test_success_stability_finds_the_first_full_window_at_0_95_and_the_lowest_after():
