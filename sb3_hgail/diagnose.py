@@ -5,9 +5,9 @@ What D, Q and T of a trained HierGAIL model do, on its demonstrations and on epi
 
 Prints, as JSON: D's probability of "expert" and its accuracy on the demonstrations and on the agent's steps
 (deterministic episodes, latent carried), Q's log-likelihood of the agent's latents, T's NLL of Q's labels and
-KL(T || r) on the demonstrations against I_c, beta, and T's gain (``transition_gain``). Then the success rate as training acts (latents drawn from
-T, actions from the policy), and with latents drawn but the policy's mode, which tells a training success below the
-evaluation's apart by its cause: T's draws or the policy's.
+KL(T || r) on the demonstrations against I_c, beta, and T's gain (``transition_gain``). Then the success rate as
+training acts (latents drawn from T, actions from the policy), and with latents drawn but the policy's mode, which
+tells a training success below the evaluation's apart by its cause: T's draws or the policy's.
 """
 
 from __future__ import annotations
