@@ -122,7 +122,7 @@ def test_latent_resets_at_episode_boundaries():
         """c_t = c_{t-1} + 1: the latent counts the steps since the episode began."""
 
         def draw_latents(self, previous_latents, observations, deterministic, rng):
-            return previous_latents + 1, np.zeros(len(previous_latents), dtype=np.float32)
+            return previous_latents + 1, np.zeros(len(previous_latents), dtype=np.float32), previous_latents + 1
 
     venv = DummyVecEnv([lambda: gym.make("MountainToyCar-v1", max_episode_steps=5)] * 2)
     env = TaskTransitionVecEnv(venv, latent_dim=1, deterministic=True)
@@ -138,6 +138,46 @@ def test_latent_resets_at_episode_boundaries():
         if dones[0]:
             assert infos[0]["terminal_observation"].shape == (2,)
             assert infos[0]["terminal_observation"][-1] == 6, "the terminal latent continues the old episode"
+
+
+class OffsetDraws(TaskTransitionModel):
+    """T's mean is c_{t-1} + 1 and every draw lands 10 above it, so each latent tells what T read before it."""
+
+    def draw_latents(self, previous_latents, observations, deterministic, rng):
+        means = previous_latents + 1
+        return means + 10, np.zeros(len(previous_latents), dtype=np.float32), means
+
+    def next_latents(self, previous_latents, observations, deterministic, rng):
+        return self.draw_latents(previous_latents, observations, deterministic, rng)[2 if deterministic else 0]
+
+
+@pytest.mark.parametrize("carry_mean, expected", [(False, [11, 22, 33, 44]), (True, [11, 12, 13, 14])])
+def test_the_previous_latent_that_t_reads_is_the_draw_or_t_s_mean(carry_mean, expected):
+    """Carried draws add their noise up step after step; carried means keep each draw's noise to its own step."""
+    venv = DummyVecEnv([lambda: gym.make("MountainToyCar-v1")])
+    env = TaskTransitionVecEnv(venv, latent_dim=1, deterministic=True, carry_mean=carry_mean)
+    env.transition = OffsetDraws(1, 1, [4])
+    latents = [env.reset()[0, -1]]
+    for _ in range(3):
+        obs, _, _, infos = env.step(np.array([1]))
+        latents.append(obs[0, -1])
+        # The step was taken with the latent before it, drawn 11 above what T read then.
+        assert infos[0]["previous_latent"][0] == latents[-2] - 11
+    np.testing.assert_array_equal(latents, expected)
+
+
+def test_predict_returns_the_latent_that_t_reads_next(toy_car_demos):
+    """With previous_latent="mean", predict acts on the draw and returns T's mean as the state to carry."""
+    obs = np.array([[-0.5]], dtype=np.float32)
+    for previous_latent, carried in (("draw", 11.0), ("mean", 1.0)):
+        model = tiny_model(demos=toy_car_demos, previous_latent=previous_latent)
+        model.transition = OffsetDraws(1, 1, [4])
+        model.policy.predict = lambda x, deterministic=False, **_: (x[:, -1].copy(), None)  # "acts" with its latent
+        acted_on, state = model.predict(obs, state=np.zeros((1, 1), np.float32), deterministic=False)
+        np.testing.assert_array_equal(acted_on, [11.0])
+        np.testing.assert_array_equal(state, [[carried]])
+    with pytest.raises(ValueError, match="previous_latent='last'"):
+        tiny_model(demos=toy_car_demos, previous_latent="last")
 
 
 def test_hand_written_transition_and_policy_solve_toy_car(toy_car_demos):

@@ -113,15 +113,21 @@ def test_numpy_log_probability_of_the_drawn_latents_matches_torch():
     rng = np.random.default_rng(0)
     previous, states = rng.standard_normal((50, 3)).astype(np.float32), rng.standard_normal((50, 2)).astype(np.float32)
     for deterministic in (True, False):
-        latents, log_probs = t.draw_latents(previous, states, deterministic, rng)
+        latents, log_probs, means = t.draw_latents(previous, states, deterministic, rng)
         with th.no_grad():
             expected = t(th.as_tensor(previous), th.as_tensor(states)).log_prob(th.as_tensor(latents)).numpy()
         np.testing.assert_allclose(log_probs, expected, rtol=1e-5, atol=1e-5)
+        with th.no_grad():
+            np.testing.assert_allclose(means, t(th.as_tensor(previous), th.as_tensor(states)).mean.numpy(), atol=1e-5)
 
 
 def counting_transition(model):
     """Make the model act with c_t = c_{t-1} + 1 and report log T = c_{t-1}, so that every row tells where it came from."""
-    model.transition.draw_latents = lambda previous, observations, deterministic, rng: (previous + 1, previous[:, 0].copy())
+    model.transition.draw_latents = lambda previous, observations, deterministic, rng: (
+        previous + 1,
+        previous[:, 0].copy(),
+        previous + 1,
+    )
 
 
 def test_previous_latent_in_training_is_the_one_each_env_used(toy_car_demos):

@@ -45,6 +45,7 @@ from sb3_hgail.hgail.wrapper import LatentSlotVecEnv, TaskTransitionVecEnv
 SelfHierGAIL = TypeVar("SelfHierGAIL", bound="HierGAIL")
 POSTERIOR_WEIGHTINGS = ("none", "importance")
 TRANSITION_LABELS = ("mean", "sample")
+PREVIOUS_LATENTS = ("draw", "mean")
 
 POSITIVE, NON_NEGATIVE = Range(0, open_low=True), Range(0)
 AT_LEAST_ONE, COUNT = Range(1, integer=True), Range(0, integer=True)
@@ -106,6 +107,9 @@ class HierGAIL(PPO):
         Q(. | s_t, a_t), the expectation of eq. (5), afresh each iteration, or ``"mean"``, Q's mean
     :param transition_std_floor: the least std of T, and so the least noise of each latent drawn in training; Q's
         floor stays exp(-2), which bounds the MI reward
+    :param previous_latent: the c_{t-1} that T reads in acting: ``"draw"``, the latent drawn at the step before (the
+        paper), or ``"mean"``, T's mean there, so that the noise of each draw reaches the policy but does not add up
+        from step to step as a random walk; T learns from Q's means either way (``transition_labels``)
     :param previous_latent_noise: std of the Gaussian noise added to each c_hat_{t-1} that T learns from (eq. 5), as
         in acting T reads its own draws, each off by at least ``transition_std_floor``; 0 gives T Q's labels as they are
     :param disc_reward: the form of r_D (:func:`~sb3_hgail.hgail.losses.discriminator_reward`): ``"logit"``,
@@ -155,6 +159,7 @@ class HierGAIL(PPO):
         disc_reward: str = "logit",
         transition_labels: str = "mean",
         transition_std_floor: float = float(np.exp(-2)),
+        previous_latent: str = "draw",
         previous_latent_noise: float = 0.0,
         disc_lr: float = 3e-4,
         disc_gradient_penalty: float = 0.0,
@@ -198,6 +203,8 @@ class HierGAIL(PPO):
         check_choice("posterior_weighting", posterior_weighting, POSTERIOR_WEIGHTINGS)
         check_choice("transition_labels", transition_labels, TRANSITION_LABELS)
         check_choice("disc_reward", disc_reward, DISC_REWARDS)
+        check_choice("previous_latent", previous_latent, PREVIOUS_LATENTS)
+        self.previous_latent = previous_latent
         self.posterior_weighting, self.transition_labels, self.disc_reward = (
             posterior_weighting,
             transition_labels,
@@ -266,6 +273,7 @@ class HierGAIL(PPO):
             )
         env.transition = self.transition
         env.normalizer = self.state_normalizer
+        env.carry_mean = self.previous_latent == "mean"
 
     def set_random_seed(self, seed: int | None = None) -> None:
         super().set_random_seed(seed)
@@ -541,7 +549,8 @@ class HierGAIL(PPO):
         :param deterministic: act with T's mean latent (from c_{-1} = 0) and the policy's mode
         :param deterministic_latent: for the latent alone, T's mean (``True``) or a draw as in training (``False``),
             whatever ``deterministic`` says of the actions; ``None`` follows ``deterministic``
-        :return: the actions and the latents c_t, the ``state`` to pass to the next call
+        :return: the actions and the latents c_t (T's means with ``previous_latent="mean"``), the ``state`` to pass to the
+            next call
         :raises ValueError: if an argument does not fit the env's states or the batch, or holds NaN
         """
         states, single = self._env_states(observation)
@@ -557,6 +566,8 @@ class HierGAIL(PPO):
             )
         latents = self.transition.next_latents(previous, states, mean_latent, self.latent_rng)
         actions, _ = self.policy.predict(np.concatenate([states, latents], axis=1), deterministic=deterministic)
+        if self.previous_latent == "mean" and not mean_latent:  # T reads its mean at the next step, not the draw
+            latents = self.transition.next_latents(previous, states, True, self.latent_rng)
         return (actions[0], latents[0]) if single else (actions, latents)
 
     def _env_states(self, observation: Any) -> tuple[np.ndarray, bool]:

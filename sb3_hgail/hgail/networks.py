@@ -77,8 +77,8 @@ class TaskTransitionModel(GaussianHead):
 
     def draw_latents(
         self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """As :meth:`next_latents`, and log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now."""
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """As :meth:`next_latents`, with log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now, and T's means."""
         # Called once per env step on a handful of rows, where torch's per-call overhead is most of the cost:
         # the same layers in numpy, on a copy of the weights taken whenever they have changed.
         x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
@@ -88,7 +88,7 @@ class TaskTransitionModel(GaussianHead):
         noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
         # The Gaussian's log-density at mean + std * noise.
         log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * self.latent_dim * np.log(2 * np.pi)
-        return mean + np.exp(log_std) * noise, log_probs.astype(np.float32)
+        return mean + np.exp(log_std) * noise, log_probs.astype(np.float32), mean
 
     def _numpy_layers(self) -> list:
         # Every in-place update (optimiser step, load_state_dict) bumps a tensor's version; new storage moves its pointer.

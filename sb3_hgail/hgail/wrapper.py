@@ -47,30 +47,40 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     latent distribution. The env reward is hidden from the learner (reported as ``0``, and kept in
     ``info["env_reward"]``): HierGAIL's reward replaces it. Episode returns stay true in ``Monitor``.
 
-    The info of a step also tells of the latent c_t that the step was taken with: ``info["previous_latent"]`` is
-    c_{t-1} (a fresh c_{-1} at an episode's first step) and ``info["latent_log_prob"]`` is log T(c_t | c_{t-1}, s_t)
-    as T was when it drew c_t, which HierGAIL scores the importance weight of eq. (3) with.
+    The info of a step also tells of the latent c_t that the step was taken with: ``info["previous_latent"]`` is the
+    c_{t-1} that T read (a fresh c_{-1} at an episode's first step) and ``info["latent_log_prob"]`` is
+    log T(c_t | c_{t-1}, s_t) as T was when it drew c_t, which HierGAIL scores the importance weight of eq. (3) with.
 
     :param venv: the vectorized env (``VecNormalize`` goes inside this wrapper, so the latent is never normalised)
     :param latent_dim: size of the sub-task latent
     :param initial_latent: distribution of c_{-1}, ``"uniform"`` on [-1, 1]^d or ``"normal"``
     :param deterministic: take T's mean instead of sampling
+    :param carry_mean: feed T its own mean of the step before as c_{t-1}, instead of the latent drawn there, so that
+        the noise of the draws does not add up from step to step (HierGAIL's ``previous_latent="mean"``)
 
     With ``normalizer`` set (a :class:`~sb3_hgail.common.normalize.StateNormalizer`), the states are standardised
     before T and the policy see them.
     """
 
-    def __init__(self, venv: VecEnv, latent_dim: int, initial_latent: str = "uniform", deterministic: bool = False):
+    def __init__(
+        self,
+        venv: VecEnv,
+        latent_dim: int,
+        initial_latent: str = "uniform",
+        deterministic: bool = False,
+        carry_mean: bool = False,
+    ):
         super().__init__(venv, observation_space=latent_observation_space(venv.observation_space, latent_dim))
         initial_latents(1, latent_dim, initial_latent, np.random.default_rng())  # validates the name
         self.latent_dim = latent_dim
         self.initial_latent = initial_latent
-        self.deterministic = deterministic
+        self.deterministic, self.carry_mean = deterministic, carry_mean
         self.transition: TaskTransitionModel | None = None
         self.normalizer: StateNormalizer | None = None
         self.rng = np.random.default_rng()
         self.latents = np.zeros((self.num_envs, latent_dim), dtype=np.float32)
         self.previous_latents = np.zeros_like(self.latents)
+        self.carried = np.zeros_like(self.latents)  # the c_{t-1} that T reads at the next step
         self.latent_log_probs = np.zeros(self.num_envs, dtype=np.float32)
 
     def seed(self, seed: int | None = None):
@@ -80,10 +90,12 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     def _initial(self, n: int) -> np.ndarray:
         return initial_latents(n, self.latent_dim, self.initial_latent, self.rng, self.deterministic)
 
-    def _draw(self, previous_latents: np.ndarray, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _draw(self, previous_latents: np.ndarray, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """c_t ~ T(. | c_{t-1}, s_t), its log T, and what T reads as c_{t-1} at the next step (c_t, or T's mean)."""
         if self.transition is None:
             raise RuntimeError("TaskTransitionVecEnv has no task transition model yet; HierGAIL attaches it")
-        return self.transition.draw_latents(previous_latents, observations, self.deterministic, self.rng)
+        latents, log_probs, means = self.transition.draw_latents(previous_latents, observations, self.deterministic, self.rng)
+        return latents, log_probs, means if self.carry_mean else latents
 
     def _states(self, observations: np.ndarray) -> np.ndarray:
         return observations if self.normalizer is None else self.normalizer(observations)
@@ -91,7 +103,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     def reset(self) -> VecEnvObs:
         observations = self._states(self.venv.reset())
         self.previous_latents = self._initial(self.num_envs)
-        self.latents, self.latent_log_probs = self._draw(self.previous_latents, observations)
+        self.latents, self.latent_log_probs, self.carried = self._draw(self.previous_latents, observations)
         return np.concatenate([observations, self.latents], axis=1)
 
     def step_wait(self) -> VecEnvStepReturn:
@@ -100,7 +112,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
         for i, (info, reward) in enumerate(zip(infos, rewards, strict=True)):
             info["env_reward"] = float(reward)
             info["previous_latent"], info["latent_log_prob"] = self.previous_latents[i], float(self.latent_log_probs[i])
-        previous = self.latents.copy()
+        previous = self.carried.copy()
         for i in np.flatnonzero(dones):
             terminal = infos[i].get("terminal_observation")
             if terminal is not None:
@@ -110,5 +122,5 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
                 infos[i]["terminal_observation"] = np.concatenate([terminal, terminal_latent])
             previous[i] = self._initial(1)[0]
         self.previous_latents = previous
-        self.latents, self.latent_log_probs = self._draw(previous, observations)
+        self.latents, self.latent_log_probs, self.carried = self._draw(previous, observations)
         return np.concatenate([observations, self.latents], axis=1), np.zeros_like(rewards), dones, infos
