@@ -77,6 +77,9 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{"transition_std_floor": 0.05, "kl_limit": 3.0}'
+	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
+	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{"previous_latent": "mean"}' || exit 1; \
+	done
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-sampled-labels --hyperparams '{"transition_labels": "sample"}'
 	for seed in 1 2 4 7 8; do \

@@ -180,6 +180,14 @@ def test_predict_returns_the_latent_that_t_reads_next(toy_car_demos):
         tiny_model(demos=toy_car_demos, previous_latent="last")
 
 
+def test_the_training_env_carries_t_s_mean_after_a_save_and_load(toy_car_demos, tmp_path):
+    model = tiny_model(demos=toy_car_demos, previous_latent="mean")
+    assert model.get_env().carry_mean and not tiny_model(demos=toy_car_demos).get_env().carry_mean
+    model.save(tmp_path / "model.zip")
+    loaded = HierGAIL.load(tmp_path / "model.zip", env=make_vec_env("MountainToyCar-v1", n_envs=2))
+    assert loaded.previous_latent == "mean" and loaded.get_env().carry_mean
+
+
 def test_hand_written_transition_and_policy_solve_toy_car(toy_car_demos):
     """The two-phase rule as T and the latent's sign as the push: the plumbing alone solves the task."""
 
