@@ -122,7 +122,7 @@ benchmark-mujoco: $(STAMP)
 	  if [ ! -f demos/$$task.manifest.json ]; then echo "$$task: no bundled demonstrations yet (docs/demos.md), skipped"; continue; fi; \
 	  for seed in 0 1 2; do \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --checkpoint-every 102400 && \
-	    $(PY) -m sb3_hgail.benchmark run --task $$task --method gail --seed $$seed && \
+	    $(PY) -m sb3_hgail.benchmark run --task $$task --method gail --seed $$seed --checkpoint-every 102400 && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method bc --seed $$seed && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method cvae_t2m --seed $$seed \
 	      --hyperparams '{"pretrain_epochs": 50}' || exit 1; \

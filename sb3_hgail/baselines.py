@@ -5,9 +5,11 @@ baselines from this package, PPO from SB3, BC and GAIL from imitation.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch as th
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecEnv
 
@@ -16,6 +18,7 @@ from sb3_hgail.hgail.networks import initial_latents
 
 METHODS = ("hgail", "ppo", "bc", "gail", "cvae", "cvae_t2m")
 LEARNERS = {"hgail": HierGAIL, "ppo": PPO}  # the methods that are SB3 algorithms, saved and resumed as such
+RESUMABLE = (*LEARNERS, "gail")  # the methods that the benchmark can checkpoint and resume
 OFFLINE_METHODS = ("bc", "cvae", "cvae_t2m")  # trained on the demonstrations alone, with no env steps
 
 
@@ -30,7 +33,7 @@ class MarginalLatents:
 
 
 def _ppo_arguments(hyperparameters: dict[str, Any]) -> dict[str, Any]:
-    ppo_keys = set(PPO.__init__.__code__.co_varnames)
+    ppo_keys = set(PPO.__init__.__code__.co_varnames) - {"self", "policy", "env", "seed"}  # given on their own
     return {k: v for k, v in hyperparameters.items() if k in ppo_keys}
 
 
@@ -111,43 +114,95 @@ def _bc_policy(env: VecEnv, policy_kwargs: dict[str, Any]) -> Any:
 def _train_imitation(
     method: str, task: str, env: VecEnv, seed: int, timesteps: int, bc_epochs: int, hyperparameters: dict[str, Any]
 ) -> Any:
-    from imitation.algorithms import bc
-    from imitation.algorithms.adversarial.gail import GAIL
-    from imitation.data import rollout
-    from imitation.rewards.reward_nets import BasicRewardNet
-    from imitation.util import logger as imitation_logger
-    from imitation.util.networks import RunningNorm
+    if method == "gail":
+        return GAILRun(task, env, seed, hyperparameters, bc_epochs).learn(timesteps).learner
+    return _bc(env, _demonstrations(task, hyperparameters), seed, bc_epochs, None, hyperparameters).policy
 
+
+def _demonstrations(task: str, hyperparameters: dict[str, Any]) -> Any:
     from sb3_hgail.demos import load
 
-    rng = np.random.default_rng(seed)
-    demonstrations = load(hyperparameters.get("demonstrations"), task)
-    learner = None if method == "bc" else PPO("MlpPolicy", env, seed=seed, **_ppo_arguments(hyperparameters))
-    if bc_epochs > 0:
-        policy = learner.policy if learner is not None else _bc_policy(env, hyperparameters.get("policy_kwargs", {}))
-        trainer = bc.BC(
-            observation_space=env.observation_space,
-            action_space=env.action_space,
-            demonstrations=rollout.flatten_trajectories(demonstrations),
-            rng=rng,
-            **({} if policy is None else {"policy": policy}),  # GAIL's learner, initialised by BC
-        )
-        trainer.train(n_epochs=bc_epochs, progress_bar=False)
-        if learner is None:
-            return trainer.policy
-    reward_net = BasicRewardNet(env.observation_space, env.action_space, normalize_input_layer=RunningNorm)
-    trainer = GAIL(
-        demonstrations=demonstrations,
-        demo_batch_size=learner.n_steps * env.num_envs // 4,
-        gen_replay_buffer_capacity=learner.n_steps * env.num_envs,
-        n_disc_updates_per_round=4,
-        venv=env,
-        gen_algo=learner,
-        reward_net=reward_net,
-        # The toy cars end at the goal; imitation refuses variable horizons unless told, as its docs explain.
-        allow_variable_horizon=True,
-        # Its logs go to files in a temporary folder, not to the benchmark's progress output.
-        custom_logger=imitation_logger.configure(format_strs=["log", "csv"]),
+    return load(hyperparameters.get("demonstrations"), task)
+
+
+def _bc(env: VecEnv, demonstrations: Any, seed: int, epochs: int, policy: Any, hyperparameters: dict[str, Any]) -> Any:
+    """imitation's BC, trained for ``epochs`` on ``policy`` (``None``: BC's own, see :func:`_bc_policy`)."""
+    from imitation.algorithms import bc
+    from imitation.data import rollout
+
+    policy = policy if policy is not None else _bc_policy(env, hyperparameters.get("policy_kwargs", {}))
+    trainer = bc.BC(
+        observation_space=env.observation_space,
+        action_space=env.action_space,
+        demonstrations=rollout.flatten_trajectories(demonstrations),
+        rng=np.random.default_rng(seed),
+        **({} if policy is None else {"policy": policy}),
     )
-    trainer.train(timesteps)
-    return learner
+    trainer.train(n_epochs=epochs, progress_bar=False)
+    return trainer
+
+
+class GAILRun:
+    """
+    imitation's GAIL and its PPO learner, trained in calls to :meth:`learn` and saved whole between them (the
+    learner's zip, and D's weights and optimiser beside it), so that a long run resumes where it was saved.
+
+    :param bc_epochs: epochs of BC on the learner's policy before the first round (0: from scratch)
+    """
+
+    def __init__(self, task: str, env: VecEnv, seed: int, hyperparameters: dict[str, Any], bc_epochs: int = 0):
+        from imitation.algorithms.adversarial.gail import GAIL
+        from imitation.rewards.reward_nets import BasicRewardNet
+        from imitation.util import logger as imitation_logger
+        from imitation.util.networks import RunningNorm
+
+        demonstrations = _demonstrations(task, hyperparameters)
+        self.learner = PPO("MlpPolicy", env, seed=seed, **_ppo_arguments(hyperparameters))
+        if bc_epochs > 0:
+            _bc(env, demonstrations, seed, bc_epochs, self.learner.policy, hyperparameters)  # GAIL's start, from BC
+        self.reward_net = BasicRewardNet(env.observation_space, env.action_space, normalize_input_layer=RunningNorm)
+        self.trainer = GAIL(
+            demonstrations=demonstrations,
+            demo_batch_size=self.learner.n_steps * env.num_envs // 4,
+            gen_replay_buffer_capacity=self.learner.n_steps * env.num_envs,
+            n_disc_updates_per_round=4,
+            venv=env,
+            gen_algo=self.learner,
+            reward_net=self.reward_net,
+            # The toy cars end at the goal; imitation refuses variable horizons unless told, as its docs explain.
+            allow_variable_horizon=True,
+            # Its logs go to files in a temporary folder, not to the benchmark's progress output.
+            custom_logger=imitation_logger.configure(format_strs=["log", "csv"]),
+        )
+
+    @property
+    def num_timesteps(self) -> int:
+        return self.learner.num_timesteps
+
+    def learn(self, timesteps: int, **_: Any) -> GAILRun:
+        """``timesteps`` more env steps, in GAIL's rounds of ``n_steps * n_envs`` (a remainder is not run)."""
+        self.trainer.train(timesteps)
+        return self
+
+    def predict(self, *args: Any, **kwargs: Any) -> Any:
+        return self.learner.predict(*args, **kwargs)
+
+    def save(self, path: str | Path) -> None:
+        """The learner to ``path`` (SB3's zip), D and its optimiser to ``<path stem>-discriminator.pt`` beside it."""
+        self.learner.save(path)
+        state = {"reward_net": self.reward_net.state_dict(), "optimizer": self.trainer._disc_opt.state_dict()}
+        th.save({**state, "num_timesteps": self.learner.num_timesteps}, _discriminator_path(path))
+
+    def load(self, path: str | Path) -> GAILRun:
+        """The learner, D and its optimiser as :meth:`save` left them; training goes on from there."""
+        self.learner.set_parameters(str(path), exact_match=True)
+        state = th.load(_discriminator_path(path), weights_only=True)
+        self.reward_net.load_state_dict(state["reward_net"])
+        self.trainer._disc_opt.load_state_dict(state["optimizer"])
+        self.learner.num_timesteps = state["num_timesteps"]
+        return self
+
+
+def _discriminator_path(path: str | Path) -> Path:
+    path = Path(path)
+    return path.with_name(f"{path.stem}-discriminator.pt")

@@ -216,15 +216,16 @@ def train_with_checkpoints(
     method: str, task: str, seed: int, timesteps: int, overrides: dict[str, Any], folder: Path, every: int
 ) -> tuple[Any, Any, dict[str, Any], dict[str, Any]]:
     """
-    Train an SB3 method (``LEARNERS``) in chunks of ``every`` env steps, saving the model (SB3's ``save``) and the
-    progress to ``folder`` after each chunk; called again with the same folder, it resumes from the last one (SB3's
-    ``load``, ``reset_num_timesteps=False``). Each process writes its episodes to a Monitor folder of its own.
+    Train a resumable method (``RESUMABLE``: the SB3 algorithms, and GAIL as a :class:`~sb3_hgail.baselines.GAILRun`)
+    in chunks of ``every`` env steps, saving the model and the progress to ``folder`` after each chunk; called again
+    with the same folder, it resumes from the last one (SB3's ``load``, ``reset_num_timesteps=False``). Each process
+    writes its episodes to a Monitor folder of its own.
 
     :return: the model, its env, the constructor arguments and the progress (timesteps, train seconds, parts)
     """
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from sb3_hgail.baselines import LEARNERS, build_learner, log_to_csv
+    from sb3_hgail.baselines import LEARNERS, GAILRun, build_learner, log_to_csv
 
     folder.mkdir(parents=True, exist_ok=True)
     progress_path, model_path = folder / "progress.json", folder / "model.zip"
@@ -233,13 +234,19 @@ def train_with_checkpoints(
     part = {"monitor_dir": f"monitor-{len(parts)}", "from_timesteps": progress["timesteps"]}
     env, hyperparameters = make_task(task, seed, overrides, str(folder / part["monitor_dir"]), method)
     statistics_path = folder / "vecnormalize.pkl"  # VecNormalize's statistics, where the task normalises
-    if progress["timesteps"] == 0:
+    if method == "gail":
+        bc_epochs = 0 if progress["timesteps"] else hyperparameters.get("gail_bc_epochs", 0)
+        model = GAILRun(task, env, seed, dict(hyperparameters), bc_epochs)
+        if progress["timesteps"]:
+            model.load(model_path)
+    elif progress["timesteps"] == 0:
         model = build_learner(method, env, seed, dict(hyperparameters))
     else:
         if isinstance(env, VecNormalize):
             env = VecNormalize.load(str(statistics_path), env.venv)
         model = LEARNERS[method].load(model_path, env=env)
-    log_to_csv(model, str(folder / part["monitor_dir"]))
+    if method in LEARNERS:
+        log_to_csv(model, str(folder / part["monitor_dir"]))
     while progress["timesteps"] < timesteps:
         start = time.perf_counter()
         model.learn(min(every, timesteps - progress["timesteps"]), reset_num_timesteps=model.num_timesteps == 0)
@@ -270,12 +277,12 @@ def run(
     """
     import torch as th
 
-    from sb3_hgail.baselines import LEARNERS, train_method
+    from sb3_hgail.baselines import LEARNERS, RESUMABLE, train_method
     from sb3_hgail.demos.experts import save_statistics
 
     th.set_num_threads(1)
     with tempfile.TemporaryDirectory(prefix=f"{method}-{seed}-") as monitor_dir:
-        if checkpoint is not None and method in LEARNERS:
+        if checkpoint is not None and method in RESUMABLE:
             model, env, hyperparameters, progress = train_with_checkpoints(
                 method, task, seed, timesteps, overrides, *checkpoint
             )
@@ -524,7 +531,7 @@ def build_unit_parsers() -> tuple[argparse.ArgumentParser, argparse.ArgumentPars
     run_parser.add_argument(
         "--checkpoint-every",
         type=int,
-        help="save HierGAIL or PPO every N env steps under OUT/checkpoints/, and resume from there when run again",
+        help="save HierGAIL, PPO or GAIL every N env steps under OUT/checkpoints/, and resume from there when run again",
     )
     merge_parser = argparse.ArgumentParser(prog="python -m sb3_hgail.benchmark merge", description=merge.__doc__)
     merge_parser.add_argument("--task", required=True)

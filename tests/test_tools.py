@@ -211,7 +211,7 @@ def test_phase_scores_match_clusters_to_phases():
     assert scores["cluster_accuracy"] == pytest.approx(4 / 9) and scores["switches_per_episode"] == 8.0
 
 
-@pytest.mark.parametrize("method", ["hgail", "ppo"])
+@pytest.mark.parametrize("method", ["hgail", "ppo", "gail"])
 def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_path):
     from sb3_hgail.benchmark import train_with_checkpoints
 
@@ -228,9 +228,32 @@ def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_p
     assert [(p["from_timesteps"], p["until_timesteps"]) for p in progress["parts"]] == [(0, 64), (64, 128)]
     unit = json.loads((tmp_path / "runs" / f"MountainToyCar-v1-{method}-seed0.json").read_text())
     assert unit["timesteps"] == 128 and unit["train_seconds"] == pytest.approx(progress["train_seconds"])
-    steps = unit["training_log"]["timesteps"]
-    assert steps[-1] == 128 and min(steps) <= 64 < max(steps) and np.all(np.diff(steps) > 0), "both processes, in order"
+    if method != "gail":  # imitation's GAIL logs to its own files
+        steps = unit["training_log"]["timesteps"]
+        assert steps[-1] == 128 and min(steps) <= 64 < max(steps) and np.all(np.diff(steps) > 0), "both, in order"
     assert (HierGAIL if method == "hgail" else PPO).load(folder / "model.zip").num_timesteps == 128
+
+
+def test_a_gail_run_saves_and_loads_its_learner_and_discriminator_whole(tmp_path):
+    from sb3_hgail.baselines import GAILRun
+    from sb3_hgail.benchmark import make_task
+
+    def build():
+        env, hyperparameters = make_task("MountainToyCar-v1", 0, {**TINY, "n_envs": 1}, None, "gail")
+        return GAILRun("MountainToyCar-v1", env, 0, dict(hyperparameters))
+
+    trained = build().learn(64)
+    trained.save(tmp_path / "model.zip")
+    fresh, loaded = build(), build().load(tmp_path / "model.zip")
+    assert loaded.num_timesteps == 64 and fresh.num_timesteps == 0
+    for name, value in trained.reward_net.state_dict().items():
+        assert th.equal(loaded.reward_net.state_dict()[name], value), name
+    assert any(not th.equal(fresh.reward_net.state_dict()[k], v) for k, v in trained.reward_net.state_dict().items())
+    for name, value in trained.learner.policy.state_dict().items():
+        assert th.equal(loaded.learner.policy.state_dict()[name], value), name
+    assert loaded.trainer._disc_opt.state_dict()["state"], "D's optimiser comes back with its moments"
+    loaded.learn(64)
+    assert loaded.num_timesteps == 128
 
 
 def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tmp_path):
