@@ -201,17 +201,15 @@ def test_the_shipped_mujoco_demonstrations_are_the_experts_raw_full_episodes(env
 
 
 @pytest.mark.parametrize("env_id", MUJOCO_TASKS)
-def test_the_shipped_mujoco_expert_replays_its_first_recorded_steps(env_id):
+def test_the_shipped_mujoco_expert_acts_as_recorded_on_its_first_recorded_states(env_id):
     """The expert zip beside the demonstrations is the one that recorded them (its statistics too, where it has them)."""
     manifest = read_manifest(bundled_demos_path(env_id))
     model, _ = load_expert(bundled_demos_path(env_id).parent / manifest["expert"]["zip"], manifest["expert"]["algo"])
     expert, first = acting_expert(model, env_id), load(env_id)[0]
-    env = gym.make(env_id)
-    obs, _ = env.reset(seed=manifest["recording"]["kept_seeds"][0])
-    for t in range(100):
-        action, _ = expert.predict(obs, deterministic=True)
-        np.testing.assert_allclose(action, first.acts[t], rtol=1e-4, atol=1e-5)
-        obs, *_ = env.step(action)
+    # On the recorded states, not on a replay of the env, whose chaotic dynamics grow one machine's rounding
+    # differences into another's over a few dozen steps.
+    actions, _ = expert.predict(first.obs[:100], deterministic=True)
+    np.testing.assert_allclose(actions, first.acts[:100], rtol=1e-4, atol=1e-5)
 
 
 def test_a_mujoco_run_is_scored_by_its_return_against_the_experts(tmp_path):
