@@ -34,7 +34,7 @@ def latent_episode(
     env = gym.make(env_id, **render)
     obs, info = env.reset(seed=seed)
     frames = [] if frame_size is None else [env.render()]
-    record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": [], "phase": []}
+    record: dict[str, list] = {"observation": [], "latent": [], "action": [], "pushing_right": [], "phase": [], "reward": []}
     state, start, done = None, np.ones(1, dtype=bool), False
     latent = {} if deterministic_latent is None else {"deterministic_latent": deterministic_latent}
     while not done:
@@ -43,7 +43,8 @@ def latent_episode(
         record["observation"].append(np.asarray(obs).ravel())
         record["latent"].append(np.asarray(state).ravel())
         record["action"].append(np.asarray(action).ravel())
-        obs, _, terminated, truncated, info = env.step(action)
+        obs, reward, terminated, truncated, info = env.step(action)
+        record["reward"].append(reward)
         record["pushing_right"].append(info.get("pushing_right", np.nan))
         record["phase"].append(info.get("phase", np.nan))
         if frame_size is not None:
@@ -52,6 +53,7 @@ def latent_episode(
     env.close()
     episode = {key: np.array(value, dtype=float) for key, value in record.items()}
     episode["success"] = np.array(bool(info.get("is_success", False)))
+    episode["has_success"] = np.array("is_success" in info)  # the MuJoCo tasks have none: their return tells
     episode["success_standard"] = np.array(bool(info.get("is_success_standard", info.get("is_success", False))))
     if frame_size is not None:
         episode["frames"] = np.array(frames)
@@ -85,7 +87,9 @@ def plot_latent(model: Any, env_id: str, path: str | Path, seed: int = 0, determ
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     # Fetch's 28 dimensions would hide each other: its gripper and object positions say what happens.
     axes[0].plot(steps, episode["observation"][:, :MAX_STATE_LINES])
-    axes[0].set_ylabel("state" if episode["observation"].shape[1] <= MAX_STATE_LINES else "gripper, object xyz")
+    dims = episode["observation"].shape[1]
+    cut = "gripper, object xyz" if env_id.startswith("Fetch") else f"state, first {MAX_STATE_LINES} of {dims}"
+    axes[0].set_ylabel("state" if dims <= MAX_STATE_LINES else cut)
     axes[1].plot(steps, episode["latent"])
     axes[1].set_ylabel("sub-task latent c_t")
     if not np.isnan(episode["phase"]).all():
@@ -106,7 +110,9 @@ def plot_latent(model: Any, env_id: str, path: str | Path, seed: int = 0, determ
     axes[2].step(steps, episode["action"], where="post")
     axes[2].set_ylabel("action")
     axes[2].set_xlabel("step")
-    outcome = "success" if episode["success"] else "no success"
+    outcome = f"return {episode['reward'].sum():.1f}"
+    if episode["has_success"]:
+        outcome = "success" if episode["success"] else "no success"
     fig.suptitle(f"{env_id}: sub-task latent over one episode ({len(steps)} steps, {outcome})")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)

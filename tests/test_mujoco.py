@@ -27,6 +27,7 @@ from sb3_hgail.demos.experts import (
 from sb3_hgail.demos.manifest import verify_manifest
 from sb3_hgail.demos.record import is_success
 from sb3_hgail.plot_latent import main as plot_main
+from sb3_hgail.plot_latent import plot_latent
 from sb3_hgail.results_table import rows
 
 # rl-zoo's PPO entry with a tiny rollout, so that a few hundred steps take a few updates.
@@ -148,6 +149,8 @@ def test_a_few_hundred_steps_on_a_mujoco_task_with_normalisation(method, cheetah
         loaded = HierGAIL.load(model_path, env=saved_statistics(model_path, "HalfCheetah-v5"))
         np.testing.assert_array_equal(loaded.get_vec_normalize_env().obs_rms.mean, load_counted(checkpoints).obs_rms.mean)
         plot_main([str(model_path), "--env", "HalfCheetah-v5", "--out", str(tmp_path / "latent.png")])
+        episode = plot_latent(loaded, "HalfCheetah-v5", tmp_path / "latent.png")
+        assert not episode["has_success"] and len(episode["reward"]) == 1000, "no goal: the plot gives the return"
     else:
         benchmark_main([*argv, "--timesteps", "256"])
     unit = json.loads((tmp_path / "runs" / f"HalfCheetah-v5-{method}-seed0.json").read_text())
