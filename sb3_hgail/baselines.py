@@ -100,7 +100,6 @@ def _bc_policy(env: VecEnv, policy_kwargs: dict[str, Any]) -> Any:
     """
     if "features_extractor_class" not in policy_kwargs:
         return None
-    import torch as th
     from imitation.policies.base import FeedForward32Policy
 
     return FeedForward32Policy(
@@ -116,7 +115,9 @@ def _train_imitation(
 ) -> Any:
     if method == "gail":
         return GAILRun(task, env, seed, hyperparameters, bc_epochs).learn(timesteps).learner
-    return _bc(env, _demonstrations(task, hyperparameters), seed, bc_epochs, None, hyperparameters).policy
+    return _bc(
+        env, _demonstrations(task, hyperparameters), seed, bc_epochs, policy=None, hyperparameters=hyperparameters
+    ).policy
 
 
 def _demonstrations(task: str, hyperparameters: dict[str, Any]) -> Any:
@@ -179,8 +180,13 @@ class GAILRun:
     def num_timesteps(self) -> int:
         return self.learner.num_timesteps
 
+    @property
+    def steps_per_round(self) -> int:
+        """GAIL moves in whole rounds of ``n_steps * n_envs`` env steps."""
+        return self.trainer.gen_train_timesteps
+
     def learn(self, timesteps: int, **_: Any) -> GAILRun:
-        """``timesteps`` more env steps, in GAIL's rounds of ``n_steps * n_envs`` (a remainder is not run)."""
+        """``timesteps`` more env steps, in whole rounds (a remainder is not run; less than one round is an error)."""
         self.trainer.train(timesteps)
         return self
 

@@ -247,9 +247,12 @@ def train_with_checkpoints(
         model = LEARNERS[method].load(model_path, env=env)
     if method in LEARNERS:
         log_to_csv(model, str(folder / part["monitor_dir"]))
-    while progress["timesteps"] < timesteps:
+    # GAIL moves in whole rounds: it stops at the last whole round of the budget, as one call would.
+    step = getattr(model, "steps_per_round", 1)
+    while progress["timesteps"] < timesteps // step * step:
         start = time.perf_counter()
-        model.learn(min(every, timesteps - progress["timesteps"]), reset_num_timesteps=model.num_timesteps == 0)
+        chunk = max(step, min(every, timesteps - progress["timesteps"]) // step * step)
+        model.learn(chunk, reset_num_timesteps=model.num_timesteps == 0)
         progress["train_seconds"] += time.perf_counter() - start
         progress["timesteps"] = part["until_timesteps"] = int(model.num_timesteps)
         model.save(model_path)

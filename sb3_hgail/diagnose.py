@@ -33,12 +33,15 @@ SAMPLED_ACTING = {
 
 def transition_gain(model: Any) -> float:
     """
-    How much of c_{t-1} the mean of T(. | c_{t-1}, s_t) carries into c_t: d mean / d c_{t-1}, averaged over the
-    dimensions and the demonstration steps inside their episodes, at c_{t-1} = the label of the step before.
+    How much of c_{t-1} the mean of T(. | c_{t-1}, s_t) carries into c_t: d mean_j / d c_{t-1, j}, averaged over the
+    dimensions j and the demonstration steps inside their episodes, at c_{t-1} = Q's mean label of the step before.
     At 1 T copies c_{t-1}, so that in acting the noise of its draws adds up step after step as a random walk;
-    below 1 it pulls each draw back towards what s_t says.
+    below 1 it pulls each draw back towards what s_t says. Draws no random numbers, so the rest of a diagnosis
+    is as it would be without it.
     """
-    states, labels, _ = model._transition_inputs()
+    states, actions = model._expert_tensors()
+    with th.no_grad():
+        labels = model.posterior(states, actions).mean
     inside = ~th.as_tensor(model.expert.episode_starts, device=model.device)
     previous = labels.roll(1, dims=0)[inside].clone().requires_grad_(True)
     mean = model.transition(previous, states[inside]).mean

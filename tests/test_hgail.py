@@ -181,7 +181,7 @@ def test_predict_returns_the_latent_that_t_reads_next(toy_car_demos):
 
 
 def test_the_training_env_carries_t_s_mean_after_a_save_and_load(toy_car_demos, tmp_path):
-    model = tiny_model(demos=toy_car_demos, previous_latent="mean")
+    model = tiny_model(demos=toy_car_demos, previous_latent="mean").learn(128)
     assert model.get_env().carry_mean and not tiny_model(demos=toy_car_demos).get_env().carry_mean
     model.save(tmp_path / "model.zip")
     loaded = HierGAIL.load(tmp_path / "model.zip", env=make_vec_env("MountainToyCar-v1", n_envs=2))

@@ -256,6 +256,16 @@ def test_a_gail_run_saves_and_loads_its_learner_and_discriminator_whole(tmp_path
     assert loaded.num_timesteps == 128
 
 
+def test_a_checkpointed_gail_run_stops_at_its_last_whole_round(tmp_path):
+    """GAIL moves in rounds of n_steps * n_envs (32 here): 80 steps in chunks of 48 are two rounds, as one call runs."""
+    from sb3_hgail.benchmark import train_with_checkpoints
+
+    folder = tmp_path / "gail"
+    *_, progress = train_with_checkpoints("gail", "MountainToyCar-v1", 0, 80, {**TINY, "n_envs": 1}, folder, every=48)
+    assert progress["timesteps"] == 64
+    assert [(p["from_timesteps"], p["until_timesteps"]) for p in progress["parts"]] == [(0, 64)]
+
+
 def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tmp_path):
     from test_hgail import tiny_model
 

@@ -109,7 +109,7 @@ class HierGAIL(PPO):
         floor stays exp(-2), which bounds the MI reward
     :param previous_latent: the c_{t-1} that T reads in acting: ``"draw"``, the latent drawn at the step before (the
         paper), or ``"mean"``, T's mean there, so that the noise of each draw reaches the policy but does not add up
-        from step to step as a random walk; T learns from Q's means either way (``transition_labels``)
+        from step to step as a random walk; T learns from Q's labels either way (``transition_labels``)
     :param previous_latent_noise: std of the Gaussian noise added to each c_hat_{t-1} that T learns from (eq. 5), as
         in acting T reads its own draws, each off by at least ``transition_std_floor``; 0 gives T Q's labels as they are
     :param disc_reward: the form of r_D (:func:`~sb3_hgail.hgail.losses.discriminator_reward`): ``"logit"``,

@@ -56,7 +56,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     :param initial_latent: distribution of c_{-1}, ``"uniform"`` on [-1, 1]^d or ``"normal"``
     :param deterministic: take T's mean instead of sampling
     :param carry_mean: feed T its own mean of the step before as c_{t-1}, instead of the latent drawn there, so that
-        the noise of the draws does not add up from step to step (HierGAIL's ``previous_latent="mean"``)
+        the noise of the draws does not add up from step to step; HierGAIL sets it from its ``previous_latent``
 
     With ``normalizer`` set (a :class:`~sb3_hgail.common.normalize.StateNormalizer`), the states are standardised
     before T and the policy see them.
