@@ -564,11 +564,12 @@ class HierGAIL(PPO):
             previous[starts] = initial_latents(
                 int(starts.sum()), self.latent_dim, self.initial_latent, self.latent_rng, mean_latent
             )
-        latents = self.transition.next_latents(previous, states, mean_latent, self.latent_rng)
+        if self.previous_latent == "mean":  # act on the draw, carry T's mean: what T reads at the next step
+            latents, _, carried = self.transition.draw_latents(previous, states, mean_latent, self.latent_rng)
+        else:
+            latents = carried = self.transition.next_latents(previous, states, mean_latent, self.latent_rng)
         actions, _ = self.policy.predict(np.concatenate([states, latents], axis=1), deterministic=deterministic)
-        if self.previous_latent == "mean" and not mean_latent:  # T reads its mean at the next step, not the draw
-            latents = self.transition.next_latents(previous, states, True, self.latent_rng)
-        return (actions[0], latents[0]) if single else (actions, latents)
+        return (actions[0], carried[0]) if single else (actions, carried)
 
     def _env_states(self, observation: Any) -> tuple[np.ndarray, bool]:
         """``observation`` as a batch of env states, and whether it was a single one."""
