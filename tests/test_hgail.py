@@ -255,6 +255,38 @@ def test_save_load_round_trip(tmp_path, toy_car_demos):
     assert HierGAIL.load(tmp_path / "model.zip").predict(obs, deterministic=True)[0].shape == (20,)
 
 
+def test_critic_warmup_trains_the_value_function_alone(toy_car_continuous_demos):
+    model = tiny_model("MountainToyCarContinuous-v1", toy_car_continuous_demos, pretrain_epochs=0, critic_warmup_steps=128)
+    actor = lambda: {n: p.detach().clone() for n, p in model.policy.named_parameters() if "value" not in n}  # noqa: E731
+    critic = lambda: {n: p.detach().clone() for n, p in model.policy.named_parameters() if "value" in n}  # noqa: E731
+    actor_before, critic_before = actor(), critic()
+    assert "log_std" in actor_before and critic_before
+    model.learn(128)
+    for name, value in actor().items():
+        th.testing.assert_close(value, actor_before[name], msg=name)
+    assert all(not th.equal(value, critic_before[name]) for name, value in critic().items())
+    model.learn(64, reset_num_timesteps=False)  # past the warm-up, PPO trains the policy too
+    assert any(not th.equal(value, actor_before[name]) for name, value in actor().items())
+
+
+def test_label_tau_makes_t_learn_from_a_slow_copy_of_q(tmp_path, toy_car_demos):
+    model = tiny_model(demos=toy_car_demos, pretrain_epochs=0, label_tau=0.25)
+    start = {n: p.detach().clone() for n, p in model.posterior.state_dict().items()}
+    model.learn(64)  # one rollout: one Polyak step of Q_bar towards the trained Q
+    for name, target in model.posterior_target.state_dict().items():
+        th.testing.assert_close(target, 0.75 * start[name] + 0.25 * model.posterior.state_dict()[name], msg=name)
+    states, actions = model._expert_tensors()
+    th.testing.assert_close(model._transition_labels(), model.posterior_target(states, actions).mean)
+    assert not th.allclose(model._transition_labels(), model.posterior(states, actions).mean)
+    model.save(tmp_path / "model.zip")
+    loaded = HierGAIL.load(tmp_path / "model.zip")
+    for name, target in model.posterior_target.state_dict().items():
+        th.testing.assert_close(loaded.posterior_target.state_dict()[name], target, msg=name)
+    assert tiny_model(demos=toy_car_demos).posterior_target is None  # label_tau=1: Q labels the demonstrations
+    with pytest.raises(ValueError, match=r"label_tau must be a finite number > 0 and <= 1, got 1.5"):
+        tiny_model(demos=toy_car_demos, label_tau=1.5)
+
+
 def test_same_seed_same_result(toy_car_demos):
     a = all_parameters(tiny_model(demos=toy_car_demos, seed=3).learn(128))
     b = all_parameters(tiny_model(demos=toy_car_demos, seed=3).learn(128))

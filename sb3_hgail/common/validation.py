@@ -16,16 +16,18 @@ class Range(NamedTuple):
     :param open_low: whether ``low`` itself is refused (a strict ``> low``)
     :param integer: whether it must be an integer (``bool`` is not one here)
     :param optional: whether ``None`` is accepted too
+    :param high: the largest accepted value
     """
 
     low: float
     open_low: bool = False
     integer: bool = False
     optional: bool = False
+    high: float = math.inf
 
     def describe(self) -> str:
         kind = "an integer" if self.integer else "a finite number"
-        bound = f"{'>' if self.open_low else '>='} {self.low:g}"
+        bound = f"{'>' if self.open_low else '>='} {self.low:g}" + (f" and <= {self.high:g}" if self.high < math.inf else "")
         return f"{'None or ' if self.optional else ''}{kind} {bound}"
 
     def accepts(self, value: Any) -> bool:
@@ -38,7 +40,7 @@ class Range(NamedTuple):
             return False
         if not isinstance(value, int | float | np.integer | np.floating) or not math.isfinite(value):
             return False
-        return value > self.low if self.open_low else value >= self.low
+        return (value > self.low if self.open_low else value >= self.low) and value <= self.high
 
 
 def check_range(name: str, value: Any, accepted: Range) -> None:

@@ -8,12 +8,14 @@ trains T on demonstrations labelled by Q, under an information bottleneck with d
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 import torch as th
+import torch.nn.functional as F
 from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import maybe_make_env
@@ -21,7 +23,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
-from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tensor
+from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tensor, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
@@ -74,6 +76,8 @@ HYPERPARAMETER_RANGES = {
     "pretrain_transition_steps": COUNT,
     "pretrain_transition_batch_size": BATCH_SIZE,
     "pretrain_kl_coef": NON_NEGATIVE,
+    "critic_warmup_steps": COUNT,
+    "label_tau": Range(0, open_low=True, high=1),
 }
 
 
@@ -136,6 +140,10 @@ class HierGAIL(PPO):
     :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
     :param normalize_states: standardise the states that the policy, T, Q and D see with the demonstrations' mean
         and std (:class:`~sb3_hgail.common.normalize.StateNormalizer`), fixed for the run and saved with the model
+    :param critic_warmup_steps: env steps at the start of training in which PPO trains only the value function (D,
+        Q and T learn as usual); the policy keeps its pre-training until then
+    :param label_tau: the Polyak step of the copy of Q that labels the demonstrations for T (1: Q itself, the paper);
+        below 1, T's labels follow Q's updates slowly, as a SAC target network follows its critic
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
     """
 
@@ -177,6 +185,8 @@ class HierGAIL(PPO):
         pretrain_transition_batch_size: int | None = 512,
         pretrain_kl_coef: float = 0.1,
         normalize_states: bool = False,
+        critic_warmup_steps: int = 0,
+        label_tau: float = 1.0,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
@@ -220,6 +230,8 @@ class HierGAIL(PPO):
         self.pretrain_transition_batch_size = pretrain_transition_batch_size
         self.pretrain_kl_coef = pretrain_kl_coef
         self.normalize_states = normalize_states
+        self.critic_warmup_steps = critic_warmup_steps
+        self.label_tau = label_tau
         self.pretrained = False
         self.save_demonstrations = bool(save_demonstrations)
         self.demonstrations_source = demonstrations_source(demonstrations, env_id)
@@ -257,6 +269,8 @@ class HierGAIL(PPO):
             state_dim, self.latent_dim, self.aux_net_arch, np.log(self.transition_std_floor)
         ).to(self.device)
         self.posterior = Posterior(state_dim, self.action_space, self.latent_dim, self.aux_net_arch).to(self.device)
+        # Q_bar, the labelling copy of Q; only with label_tau < 1, so that zips saved without one load as they were.
+        self.posterior_target = copy.deepcopy(self.posterior).requires_grad_(False) if self.label_tau < 1 else None
         self.discriminator = Discriminator(state_dim, self.action_space, self.aux_net_arch).to(self.device)
         self.transition.optimizer = th.optim.Adam(self.transition.parameters(), lr=self.transition_lr)
         self.posterior.optimizer = th.optim.Adam(self.posterior.parameters(), lr=self.posterior_lr)
@@ -313,6 +327,8 @@ class HierGAIL(PPO):
         )
         self.logger.record("pretrain/cvae_loss_first", losses[0])
         self.logger.record("pretrain/cvae_loss_last", losses[-1])
+        if self.posterior_target is not None:
+            self.posterior_target.load_state_dict(self.posterior.state_dict())  # Q_bar starts as the CVAE's Q
         # In rounds of transition_steps, each with its dual step on beta, as in training; the last may be shorter.
         # Q does not change meanwhile, so its mean labels are computed once (its draws come afresh each round).
         labels = self._transition_labels() if self.transition_labels == "mean" else None
@@ -448,6 +464,8 @@ class HierGAIL(PPO):
             self.posterior.optimizer.zero_grad()
             loss.backward()
             self.posterior.optimizer.step()
+        if self.posterior_target is not None:
+            polyak_update(self.posterior.parameters(), self.posterior_target.parameters(), self.label_tau)
         self.logger.record("train/posterior_loss", loss.item())
         self.logger.record("train/posterior_log_likelihood", -loss.item())
 
@@ -466,8 +484,28 @@ class HierGAIL(PPO):
     # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.
 
     def train(self) -> None:
-        super().train()
+        if self.num_timesteps <= self.critic_warmup_steps:
+            self._train_critic()
+        else:
+            super().train()
         self._train_transition(self.transition_batch_size)
+
+    def _train_critic(self) -> None:
+        """
+        PPO's value loss alone, for the first ``critic_warmup_steps``: the pre-trained policy waits while the value
+        function, untrained by the CVAE, learns the values of the learned reward, so that PPO's first steps do not
+        follow the advantages of a random critic away from what the pre-training learned.
+        """
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self.policy.optimizer)
+        for _ in range(self.n_epochs):
+            for data in self.rollout_buffer.get(self.batch_size):
+                loss = F.mse_loss(data.returns, self.policy.predict_values(data.observations).flatten())
+                self.policy.optimizer.zero_grad()  # the policy's gradients stay None, so Adam leaves it as it is
+                loss.backward()
+                th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+                self.policy.optimizer.step()
+        self.logger.record("train/value_loss", loss.item())
 
     def _transition_inputs(self, labels: th.Tensor | None = None) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         """Demonstration states, their labels c_hat_t (``labels``, or Q's now) and c_hat_{t-1} in each episode."""
@@ -475,10 +513,11 @@ class HierGAIL(PPO):
         return self._expert_tensors()[0], labels, self._previous_labels(labels)
 
     def _transition_labels(self) -> th.Tensor:
-        """The labels c_hat_t of the demonstration steps, from Q (see ``transition_labels``)."""
+        """The labels c_hat_t of the demonstration steps, from Q or its copy Q_bar (``transition_labels``, ``label_tau``)."""
         states, actions = self._expert_tensors()
         with th.no_grad():
-            posterior = self.posterior(states, actions)
+            labeller = self.posterior if self.posterior_target is None else self.posterior_target
+            posterior = labeller(states, actions)
             return posterior.sample() if self.transition_labels == "sample" else posterior.mean
 
     def _previous_labels(self, labels: th.Tensor) -> th.Tensor:
@@ -614,7 +653,8 @@ class HierGAIL(PPO):
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         modules = ["policy", "transition", "posterior", "discriminator"]
-        return [name for module in modules for name in (module, f"{module}.optimizer")], []
+        target = [] if self.posterior_target is None else ["posterior_target"]
+        return [name for module in modules for name in (module, f"{module}.optimizer")] + target, []
 
     def _excluded_save_params(self) -> list[str]:
         return [
