@@ -62,6 +62,8 @@ DEFAULT_HPARAMS = (
     "pretrain_transition_steps",
     "pretrain_transition_batch_size",
     "pretrain_kl_coef",
+    "label_tau",
+    "critic_warmup_steps",
     "policy_kwargs",
     "seed",
 )
