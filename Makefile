@@ -80,6 +80,9 @@ benchmark-reliability: $(STAMP)
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{"previous_latent": "mean"}' || exit 1; \
 	done
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-beta-lr-0.1 \
+	  --hyperparams '{"label_tau": 0.05, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-sampled-labels --hyperparams '{"transition_labels": "sample"}'
 	for seed in 1 2 4 7 8; do \
@@ -128,6 +131,13 @@ benchmark-mujoco: $(STAMP)
 	      --hyperparams '{"pretrain_epochs": 50}' || exit 1; \
 	  done; \
 	  $(PY) -m sb3_hgail.benchmark merge --task $$task || exit 1; \
+	  if [ $$task = Hopper-v5 ]; then \
+	    for seed in 0 1 2; do \
+	      $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --tag=-mi-0.01 \
+	        --checkpoint-every 102400 --hyperparams '{"mi_coef": 0.01}' || exit 1; \
+	    done; \
+	    $(PY) -m sb3_hgail.benchmark merge --task $$task --tag=-mi-0.01 || exit 1; \
+	  fi; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --method hgail --ppo --workers 2 --tag=-cost \
 	    --timesteps 204800 || exit 1; \
 	done

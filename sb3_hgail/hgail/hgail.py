@@ -493,8 +493,8 @@ class HierGAIL(PPO):
     def _train_critic(self) -> None:
         """
         PPO's value loss alone, for the first ``critic_warmup_steps``: the pre-trained policy waits while the value
-        function, untrained by the CVAE, learns the values of the learned reward, so that PPO's first steps do not
-        follow the advantages of a random critic away from what the pre-training learned.
+        function, which the CVAE leaves untrained, learns the values of the learned reward. Set beyond the budget, it
+        keeps the policy fixed, so that a change in training success is D's, Q's and T's doing, not PPO's.
         """
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
