@@ -83,6 +83,12 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-beta-lr-0.1 \
 	  --hyperparams '{"label_tau": 0.05, "beta_lr": 0.1}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
+	for seed in 5 7; do \
+	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.zip \
+	    --env MountainToyCar-v1 --episodes 100 > results/diagnose/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.json || exit 1; \
+	done
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-sampled-labels --hyperparams '{"transition_labels": "sample"}'
 	for seed in 1 2 4 7 8; do \

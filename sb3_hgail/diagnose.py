@@ -34,14 +34,16 @@ SAMPLED_ACTING = {
 def transition_gain(model: Any) -> float:
     """
     How much of c_{t-1} the mean of T(. | c_{t-1}, s_t) carries into c_t: d mean_j / d c_{t-1, j}, averaged over the
-    dimensions j and the demonstration steps inside their episodes, at c_{t-1} = Q's mean label of the step before.
+    dimensions j and the demonstration steps inside their episodes, at c_{t-1} = the mean label of the step before
+    (from Q, or from its slow copy with ``label_tau`` < 1: the labels T learns from).
     At 1 T copies c_{t-1}, so that in acting the noise of its draws adds up step after step as a random walk;
     below 1 it pulls each draw back towards what s_t says. Draws no random numbers, so the rest of a diagnosis
     is as it would be without it.
     """
     states, actions = model._expert_tensors()
     with th.no_grad():
-        labels = model.posterior(states, actions).mean
+        labeller = model.posterior if getattr(model, "posterior_target", None) is None else model.posterior_target
+        labels = labeller(states, actions).mean
     inside = ~th.as_tensor(model.expert.episode_starts, device=model.device)
     previous = labels.roll(1, dims=0)[inside].clone().requires_grad_(True)
     mean = model.transition(previous, states[inside]).mean

@@ -181,6 +181,9 @@ BAD_HYPERPARAMETERS = [
     ("pretrain_transition_steps", -1, "an integer >= 0"),
     ("pretrain_transition_batch_size", 0, "None or an integer >= 1"),
     ("pretrain_kl_coef", -0.1, "a finite number >= 0"),
+    ("critic_warmup_steps", -1, "an integer >= 0"),
+    ("label_tau", 0.0, "a finite number > 0 and <= 1"),
+    ("label_tau", 1.5, "a finite number > 0 and <= 1"),
 ]
 
 

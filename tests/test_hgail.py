@@ -283,6 +283,14 @@ def test_label_tau_makes_t_learn_from_a_slow_copy_of_q(tmp_path, toy_car_demos):
     for name, target in model.posterior_target.state_dict().items():
         th.testing.assert_close(loaded.posterior_target.state_dict()[name], target, msg=name)
     assert tiny_model(demos=toy_car_demos).posterior_target is None  # label_tau=1: Q labels the demonstrations
+    pretrained = tiny_model(demos=toy_car_demos, pretrain_epochs=1, pretrain_transition_steps=2, label_tau=0.25).learn(0)
+    for name, value in pretrained.posterior.state_dict().items():  # Q_bar starts as the CVAE's Q
+        th.testing.assert_close(pretrained.posterior_target.state_dict()[name], value, msg=name)
+    tiny_model(demos=toy_car_demos, pretrain_epochs=0).learn(64).save(tmp_path / "paper.zip")
+    slow = HierGAIL.load(tmp_path / "paper.zip", label_tau=0.5)  # a zip saved without Q_bar gets one, as Q
+    for name, value in slow.posterior.state_dict().items():
+        th.testing.assert_close(slow.posterior_target.state_dict()[name], value, msg=name)
+    assert HierGAIL.load(tmp_path / "model.zip", label_tau=1.0).posterior_target is None
     with pytest.raises(ValueError, match=r"label_tau must be a finite number > 0 and <= 1, got 1.5"):
         tiny_model(demos=toy_car_demos, label_tau=1.5)
 

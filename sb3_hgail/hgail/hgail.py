@@ -140,8 +140,9 @@ class HierGAIL(PPO):
     :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
     :param normalize_states: standardise the states that the policy, T, Q and D see with the demonstrations' mean
         and std (:class:`~sb3_hgail.common.normalize.StateNormalizer`), fixed for the run and saved with the model
-    :param critic_warmup_steps: env steps at the start of training in which PPO trains only the value function (D,
-        Q and T learn as usual); the policy keeps its pre-training until then
+    :param critic_warmup_steps: env steps (counted by ``num_timesteps``) at the start of training in which PPO trains
+        only the value function (D, Q and T learn as usual); the actor keeps its pre-training until then (a features
+        extractor with weights, shared with the critic, would train with it)
     :param label_tau: the Polyak step of the copy of Q that labels the demonstrations for T (1: Q itself, the paper);
         below 1, T's labels follow Q's updates slowly, as a SAC target network follows its critic
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
@@ -492,20 +493,23 @@ class HierGAIL(PPO):
 
     def _train_critic(self) -> None:
         """
-        PPO's value loss alone, for the first ``critic_warmup_steps``: the pre-trained policy waits while the value
-        function, which the CVAE leaves untrained, learns the values of the learned reward. Set beyond the budget, it
-        keeps the policy fixed, so that a change in training success is D's, Q's and T's doing, not PPO's.
+        The value loss alone (PPO's MSE to the returns, without ``vf_coef``), for the first ``critic_warmup_steps``:
+        the pre-trained policy waits while the value function, which the CVAE leaves untrained, learns the values of
+        the learned reward. Set beyond the budget, it keeps the policy fixed, so that a change in training success is
+        D's, Q's and T's doing, not PPO's.
         """
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
+        losses = []
         for _ in range(self.n_epochs):
             for data in self.rollout_buffer.get(self.batch_size):
                 loss = F.mse_loss(data.returns, self.policy.predict_values(data.observations).flatten())
-                self.policy.optimizer.zero_grad()  # the policy's gradients stay None, so Adam leaves it as it is
+                self.policy.optimizer.zero_grad()  # the actor's gradients stay None, so Adam leaves it as it is
                 loss.backward()
                 th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
                 self.policy.optimizer.step()
-        self.logger.record("train/value_loss", loss.item())
+                losses.append(loss.item())
+        self.logger.record("train/value_loss", float(np.mean(losses)))
 
     def _transition_inputs(self, labels: th.Tensor | None = None) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         """Demonstration states, their labels c_hat_t (``labels``, or Q's now) and c_hat_{t-1} in each episode."""
@@ -697,6 +701,11 @@ class HierGAIL(PPO):
         model.__dict__.update(data)
         model.__dict__.update(kwargs)
         model._setup_model()
+        # A label_tau passed here may add Q_bar to a zip saved without one (it starts as Q), or drop it.
+        if model.posterior_target is None:
+            params.pop("posterior_target", None)
+        elif "posterior_target" not in params:
+            params["posterior_target"] = params["posterior"]
         model.set_parameters(params, exact_match=True, device=device)
         for name, value in (pytorch_variables or {}).items():
             if value is not None:
