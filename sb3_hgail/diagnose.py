@@ -42,8 +42,7 @@ def transition_gain(model: Any) -> float:
     """
     states, actions = model._expert_tensors()
     with th.no_grad():
-        labeller = model.posterior if getattr(model, "posterior_target", None) is None else model.posterior_target
-        labels = labeller(states, actions).mean
+        labels = model.labeller(states, actions).mean
     inside = ~th.as_tensor(model.expert.episode_starts, device=model.device)
     previous = labels.roll(1, dims=0)[inside].clone().requires_grad_(True)
     mean = model.transition(previous, states[inside]).mean

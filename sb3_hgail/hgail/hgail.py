@@ -516,12 +516,16 @@ class HierGAIL(PPO):
         labels = self._transition_labels() if labels is None else labels
         return self._expert_tensors()[0], labels, self._previous_labels(labels)
 
+    @property
+    def labeller(self) -> Posterior:
+        """The Q that labels the demonstrations for T: Q itself, or its slow copy Q_bar when ``label_tau`` < 1."""
+        return self.posterior if self.posterior_target is None else self.posterior_target
+
     def _transition_labels(self) -> th.Tensor:
         """The labels c_hat_t of the demonstration steps, from Q or its copy Q_bar (``transition_labels``, ``label_tau``)."""
         states, actions = self._expert_tensors()
         with th.no_grad():
-            labeller = self.posterior if self.posterior_target is None else self.posterior_target
-            posterior = labeller(states, actions)
+            posterior = self.labeller(states, actions)
             return posterior.sample() if self.transition_labels == "sample" else posterior.mean
 
     def _previous_labels(self, labels: th.Tensor) -> th.Tensor:
