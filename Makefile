@@ -129,8 +129,10 @@ MUJOCO_TASKS := Hopper-v5 HalfCheetah-v5 Walker2d-v5
 benchmark-mujoco: $(STAMP)
 	for task in $(MUJOCO_TASKS); do \
 	  if [ ! -f demos/$$task.manifest.json ]; then echo "$$task: no bundled demonstrations yet (docs/demos.md), skipped"; continue; fi; \
+	  grid='{}'; if [ $$task = Hopper-v5 ]; then grid='{"mi_coef": 0.1}'; fi; \
 	  for seed in 0 1 2; do \
-	    $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --checkpoint-every 102400 && \
+	    $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --checkpoint-every 102400 \
+	      --hyperparams "$$grid" && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method gail --seed $$seed --checkpoint-every 102400 && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method bc --seed $$seed && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method cvae_t2m --seed $$seed \

@@ -210,6 +210,35 @@ def test_pretrain_takes_exactly_pretrain_transition_steps_on_t(toy_car_demos, st
     assert unchanged == (expected == 0)
 
 
+@pytest.mark.parametrize("fit_std", [True, False])
+def test_pretrain_log_std_false_fits_the_mean_and_keeps_log_std_init(toy_car_continuous_demos, fit_std):
+    model = tiny_model(
+        "MountainToyCarContinuous-v1",
+        toy_car_continuous_demos,
+        pretrain_epochs=2,
+        pretrain_log_std=fit_std,
+        policy_kwargs={"log_std_init": -0.5},
+    )
+    log_std = model.policy.log_std.detach().clone()
+    mean_head = model.policy.action_net.weight.detach().clone()
+    model.learn(0)
+    assert not th.equal(model.policy.action_net.weight, mean_head)
+    assert th.equal(model.policy.log_std, log_std) != fit_std
+    assert model.policy.log_std.requires_grad  # PPO trains it afterwards
+
+
+@pytest.mark.parametrize("norm_obs, training, warned", [(True, True, True), (False, True, False), (True, False, False)])
+def test_pretraining_warns_when_vecnormalize_statistics_would_drift(toy_car_continuous_demos, norm_obs, training, warned):
+    env = VecNormalize(make_vec_env("MountainToyCarContinuous-v1", n_envs=1, seed=0), norm_obs=norm_obs)
+    env.training = training
+    model = tiny_model(env, toy_car_continuous_demos, pretrain_epochs=1)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model.learn(0)
+    drift = [w for w in caught if "pre-training under a VecNormalize" in str(w.message)]
+    assert len(drift) == int(warned)
+
+
 # Loading a file that is not a HierGAIL model.
 
 

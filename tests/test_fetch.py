@@ -229,6 +229,9 @@ def test_normalize_states_refuses_vecnormalize_and_normalises_the_terminal_obser
     with pytest.raises(ValueError, match="VecNormalize"):
         HierGAIL("MlpPolicy", VecNormalize(make_vec_env(FETCH, n_envs=1)), demonstrations=demos, latent_dim=4,
                  normalize_states=True)  # fmt: skip
+    # A VecNormalize that leaves the observations alone (rewards only) stacks on nothing.
+    rewards_only = VecNormalize(make_vec_env(FETCH, n_envs=1), norm_obs=False)
+    HierGAIL("MlpPolicy", rewards_only, demonstrations=demos, latent_dim=4, normalize_states=True, pretrain_epochs=1).learn(0)
     raw = RawObservations(DummyVecEnv([lambda: gym.wrappers.TimeLimit(gym.make(FETCH).unwrapped, 3)]))
     env = TaskTransitionVecEnv(raw, latent_dim=4)
     env.transition = TaskTransitionModel(28, 4, [8])

@@ -176,7 +176,9 @@ Hopper-v5:
   latent_dim: 1
   # -log(1 - D), eq. (4): the task ends in a fall, and a negative r_D would pay for falling at once.
   disc_reward: "gail"
-  mi_coef: 0.1
+  # lambda_1: at 0.1 the MI reward took a fifth to two fifths of r_D's size, and 3 seeds returned 37% of the
+  # expert's; at 0.01, 88% (docs/benchmarks.md). A task without sub-tasks gives the latent nothing to find.
+  mi_coef: 0.01
   kl_limit: 2.0
   transition_steps: 5
   pretrain_epochs: 0

@@ -9,6 +9,7 @@ trains T on demonstrations labelled by Q, under an information bottleneck with d
 from __future__ import annotations
 
 import copy
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, ClassVar, TypeVar
@@ -81,6 +82,15 @@ HYPERPARAMETER_RANGES = {
 }
 
 
+PRETRAIN_DRIFT_WARNING = (
+    "pre-training under a VecNormalize that updates its observation statistics: they move towards the agent's "
+    "states as it trains, and so the pre-trained policy's inputs move under it, which can undo the pre-training "
+    "before PPO changes anything (docs/benchmarks.md, HalfCheetah-v5). "
+    "Standardise with the demonstrations' fixed statistics instead: normalize_states=True on an env without "
+    "VecNormalize's norm_obs (or set the VecNormalize's training=False)"
+)
+
+
 class HierGAIL(PPO):
     """
     Hierarchical GAIL with a task transition model (Lee & Seo, ICML 2020), on top of SB3's PPO.
@@ -138,6 +148,10 @@ class HierGAIL(PPO):
     :param pretrain_transition_steps: gradient steps on T after the CVAE pre-training
     :param pretrain_transition_batch_size: demonstration steps per gradient step on T in pre-training (``None``: all)
     :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
+    :param pretrain_log_std: let the CVAE fit the policy's log std too (a Gaussian policy's); ``False`` fits the
+        mean alone and keeps ``log_std_init``, so that PPO starts from the pre-trained mean with the std it would
+        have from scratch. A fitted std can shrink far below that, and each PPO update then moves the action
+        probabilities far more than ``clip_range`` allows.
     :param normalize_states: standardise the states that the policy, T, Q and D see with the demonstrations' mean
         and std (:class:`~sb3_hgail.common.normalize.StateNormalizer`), fixed for the run and saved with the model
     :param critic_warmup_steps: env steps (counted by ``num_timesteps``) at the start of training in which PPO trains
@@ -185,6 +199,7 @@ class HierGAIL(PPO):
         pretrain_transition_steps: int = 1000,
         pretrain_transition_batch_size: int | None = 512,
         pretrain_kl_coef: float = 0.1,
+        pretrain_log_std: bool = True,
         normalize_states: bool = False,
         critic_warmup_steps: int = 0,
         label_tau: float = 1.0,
@@ -230,6 +245,7 @@ class HierGAIL(PPO):
         self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
         self.pretrain_transition_batch_size = pretrain_transition_batch_size
         self.pretrain_kl_coef = pretrain_kl_coef
+        self.pretrain_log_std = bool(pretrain_log_std)
         self.normalize_states = normalize_states
         self.critic_warmup_steps = critic_warmup_steps
         self.label_tau = label_tau
@@ -281,10 +297,11 @@ class HierGAIL(PPO):
 
     def _attach(self, env: TaskTransitionVecEnv) -> None:
         """Give the wrapper T and the state normaliser, which must not stack on VecNormalize's (fitted on raw states)."""
-        if self.state_normalizer is not None and self.get_vec_normalize_env() is not None:
+        vec_normalize = self.get_vec_normalize_env()
+        if self.state_normalizer is not None and vec_normalize is not None and vec_normalize.norm_obs:
             raise ValueError(
                 "normalize_states=True standardises the raw states with the demonstrations' statistics; the env is also "
-                "under VecNormalize, which would normalise them first: use one of the two"
+                "under VecNormalize with norm_obs=True, which would normalise them first: use one of the two"
             )
         env.transition = self.transition
         env.normalizer = self.state_normalizer
@@ -307,9 +324,10 @@ class HierGAIL(PPO):
             self.expert = reread_expert_data(self.demonstrations_source, self.state_space, self.action_space)
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
-            if vec_normalize is not None and vec_normalize.training:
+            if vec_normalize is not None and vec_normalize.training and vec_normalize.norm_obs:
                 # Before the first rollout VecNormalize has no statistics; the demonstrations give the first ones.
                 vec_normalize.obs_rms.update(self.expert.observations)
+                warnings.warn(PRETRAIN_DRIFT_WARNING, stacklevel=5)  # at the call of learn()
             self.pretrain()
             self._last_obs = self.env.reset()  # the first latents come from the pre-trained T
         return total_timesteps, callback
@@ -317,15 +335,23 @@ class HierGAIL(PPO):
     def pretrain(self) -> None:
         """CVAE pre-training: Q as the encoder, the policy as the decoder, then T on the Q-labelled demonstrations."""
         expert = ExpertData(self._expert_tensors()[0].cpu().numpy(), self.expert.actions, self.expert.episode_starts)
-        losses = train_cvae(
-            self.policy,
-            self.posterior,
-            expert,
-            self.pretrain_epochs,
-            self.aux_batch_size,
-            self.posterior_lr,
-            self.pretrain_kl_coef,
-        )
+        log_std = getattr(self.policy, "log_std", None)  # a Gaussian policy's; discrete ones have none
+        fixed_std = isinstance(log_std, th.nn.Parameter) and not self.pretrain_log_std
+        if fixed_std:
+            log_std.requires_grad_(False)  # no gradient, so the CVAE's Adam leaves it as it is
+        try:
+            losses = train_cvae(
+                self.policy,
+                self.posterior,
+                expert,
+                self.pretrain_epochs,
+                self.aux_batch_size,
+                self.posterior_lr,
+                self.pretrain_kl_coef,
+            )
+        finally:
+            if fixed_std:
+                log_std.requires_grad_(True)
         self.logger.record("pretrain/cvae_loss_first", losses[0])
         self.logger.record("pretrain/cvae_loss_last", losses[-1])
         if self.posterior_target is not None:
@@ -410,7 +436,7 @@ class HierGAIL(PPO):
         """
         vec_normalize = self.get_vec_normalize_env()
         statistics = None
-        if vec_normalize is not None:
+        if vec_normalize is not None and vec_normalize.norm_obs:  # without norm_obs it has no obs_rms
             rms = vec_normalize.obs_rms
             statistics = (rms.mean.tobytes(), rms.var.tobytes(), vec_normalize.norm_obs, vec_normalize.clip_obs)
         # The cache holds the demonstrations it was made from, so their id cannot be reused by other ones.
