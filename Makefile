@@ -126,6 +126,9 @@ benchmark-fetch: $(STAMP)
 # time as for Fetch, at the entries' budget (1M env steps for every method, half the paper's 2M). CVAE+T2M pre-trains as the toy cars do (50 epochs),
 # since the entries' pretrain_epochs is 0. Then HierGAIL's cost over PPO's, side by side, at a fifth of the budget.
 MUJOCO_TASKS := Hopper-v5 HalfCheetah-v5 Walker2d-v5
+# HierGAIL's measured settings beside the grid's (docs/benchmarks.md): Hopper with lambda_1 = 0.01; HalfCheetah
+# pre-trained by the CVAE (the mean only), under the demonstrations' fixed state statistics, the critic first.
+CHEETAH_PRETRAIN := {"mi_coef": 0.01, "pretrain_epochs": 50, "pretrain_log_std": false, "critic_warmup_steps": 20480, "normalize": false, "normalize_states": true}
 benchmark-mujoco: $(STAMP)
 	for task in $(MUJOCO_TASKS); do \
 	  if [ ! -f demos/$$task.manifest.json ]; then echo "$$task: no bundled demonstrations yet (docs/demos.md), skipped"; continue; fi; \
@@ -139,12 +142,17 @@ benchmark-mujoco: $(STAMP)
 	      --hyperparams '{"pretrain_epochs": 50}' || exit 1; \
 	  done; \
 	  $(PY) -m sb3_hgail.benchmark merge --task $$task || exit 1; \
-	  if [ $$task = Hopper-v5 ]; then \
+	  case $$task in \
+	    Hopper-v5) tag=-mi-0.01; measured='{"mi_coef": 0.01}';; \
+	    HalfCheetah-v5) tag=-pretrain; measured='$(CHEETAH_PRETRAIN)';; \
+	    *) tag=;; \
+	  esac; \
+	  if [ -n "$$tag" ]; then \
 	    for seed in 0 1 2; do \
-	      $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --tag=-mi-0.01 \
-	        --checkpoint-every 102400 --hyperparams '{"mi_coef": 0.01}' || exit 1; \
+	      $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --tag=$$tag \
+	        --checkpoint-every 102400 --hyperparams "$$measured" || exit 1; \
 	    done; \
-	    $(PY) -m sb3_hgail.benchmark merge --task $$task --tag=-mi-0.01 || exit 1; \
+	    $(PY) -m sb3_hgail.benchmark merge --task $$task --tag=$$tag || exit 1; \
 	  fi; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --method hgail --ppo --workers 2 --tag=-cost \
 	    --timesteps 204800 || exit 1; \
