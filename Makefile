@@ -132,10 +132,10 @@ CHEETAH_PRETRAIN := {"mi_coef": 0.01, "pretrain_epochs": 50, "pretrain_log_std":
 benchmark-mujoco: $(STAMP)
 	for task in $(MUJOCO_TASKS); do \
 	  if [ ! -f demos/$$task.manifest.json ]; then echo "$$task: no bundled demonstrations yet (docs/demos.md), skipped"; continue; fi; \
-	  grid='{}'; if [ $$task = Hopper-v5 ]; then grid='{"mi_coef": 0.1}'; fi; \
+	  grid=; if [ $$task = Hopper-v5 ]; then grid='{"mi_coef": 0.1}'; fi; \
 	  for seed in 0 1 2; do \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --checkpoint-every 102400 \
-	      --hyperparams "$$grid" && \
+	      $${grid:+--hyperparams "$$grid"} && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method gail --seed $$seed --checkpoint-every 102400 && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method bc --seed $$seed && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method cvae_t2m --seed $$seed \

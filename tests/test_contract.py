@@ -234,9 +234,14 @@ def test_pretraining_warns_when_vecnormalize_statistics_would_drift(toy_car_cont
     model = tiny_model(env, toy_car_continuous_demos, pretrain_epochs=1)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        model.learn(0)
+        model.learn(64)
     drift = [w for w in caught if "pre-training under a VecNormalize" in str(w.message)]
     assert len(drift) == int(warned)
+    assert all(w.filename == __file__ for w in drift)  # it points at the call of learn()
+    with warnings.catch_warnings(record=True) as caught:  # pre-training alone (learn(0), the CVAE baselines): no steps
+        warnings.simplefilter("always")
+        tiny_model(env, toy_car_continuous_demos, pretrain_epochs=1).learn(0)
+    assert not [w for w in caught if "pre-training under a VecNormalize" in str(w.message)]
 
 
 # Loading a file that is not a HierGAIL model.

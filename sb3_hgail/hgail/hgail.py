@@ -87,7 +87,7 @@ PRETRAIN_DRIFT_WARNING = (
     "states as it trains, and so the pre-trained policy's inputs move under it, which can undo the pre-training "
     "before PPO changes anything (docs/benchmarks.md, HalfCheetah-v5). "
     "Standardise with the demonstrations' fixed statistics instead: normalize_states=True on an env without "
-    "VecNormalize's norm_obs (or set the VecNormalize's training=False)"
+    "VecNormalize's norm_obs"
 )
 
 
@@ -150,8 +150,8 @@ class HierGAIL(PPO):
     :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
     :param pretrain_log_std: let the CVAE fit the policy's log std too (a Gaussian policy's); ``False`` fits the
         mean alone and keeps ``log_std_init``, so that PPO starts from the pre-trained mean with the std it would
-        have from scratch. A fitted std can shrink far below that, and each PPO update then moves the action
-        probabilities far more than ``clip_range`` allows.
+        have from scratch (a std fitted to a deterministic expert can shrink far below it, and then an update of
+        the same size in the parameters changes the action probabilities much more)
     :param normalize_states: standardise the states that the policy, T, Q and D see with the demonstrations' mean
         and std (:class:`~sb3_hgail.common.normalize.StateNormalizer`), fixed for the run and saved with the model
     :param critic_warmup_steps: env steps (counted by ``num_timesteps``) at the start of training in which PPO trains
@@ -327,7 +327,8 @@ class HierGAIL(PPO):
             if vec_normalize is not None and vec_normalize.training and vec_normalize.norm_obs:
                 # Before the first rollout VecNormalize has no statistics; the demonstrations give the first ones.
                 vec_normalize.obs_rms.update(self.expert.observations)
-                warnings.warn(PRETRAIN_DRIFT_WARNING, stacklevel=5)  # at the call of learn()
+                if total_timesteps > self.num_timesteps:  # not for pre-training alone (the CVAE baselines)
+                    warnings.warn(PRETRAIN_DRIFT_WARNING, stacklevel=5)  # at the call of learn()
             self.pretrain()
             self._last_obs = self.env.reset()  # the first latents come from the pre-trained T
         return total_timesteps, callback
@@ -336,7 +337,7 @@ class HierGAIL(PPO):
         """CVAE pre-training: Q as the encoder, the policy as the decoder, then T on the Q-labelled demonstrations."""
         expert = ExpertData(self._expert_tensors()[0].cpu().numpy(), self.expert.actions, self.expert.episode_starts)
         log_std = getattr(self.policy, "log_std", None)  # a Gaussian policy's; discrete ones have none
-        fixed_std = isinstance(log_std, th.nn.Parameter) and not self.pretrain_log_std
+        fixed_std = isinstance(log_std, th.nn.Parameter) and log_std.requires_grad and not self.pretrain_log_std
         if fixed_std:
             log_std.requires_grad_(False)  # no gradient, so the CVAE's Adam leaves it as it is
         try:
@@ -438,7 +439,7 @@ class HierGAIL(PPO):
         statistics = None
         if vec_normalize is not None and vec_normalize.norm_obs:  # without norm_obs it has no obs_rms
             rms = vec_normalize.obs_rms
-            statistics = (rms.mean.tobytes(), rms.var.tobytes(), vec_normalize.norm_obs, vec_normalize.clip_obs)
+            statistics = (rms.mean.tobytes(), rms.var.tobytes(), vec_normalize.clip_obs)
         # The cache holds the demonstrations it was made from, so their id cannot be reused by other ones.
         key = (id(self.expert), str(self.device), statistics)
         if self._expert_cache is None or self._expert_cache[0] != key:
