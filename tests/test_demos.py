@@ -315,6 +315,9 @@ def test_regenerating_without_arguments_asks_for_each_shipped_sets_episodes_and_
     assert asked["FetchPickAndPlaceFlat-v1"]["n_episodes"] == 200
     assert asked["HalfCheetah-v5"]["n_episodes"] == 25 and asked["HalfCheetah-v5"]["n_timesteps"] == 800_000
     assert asked["Hopper-v5"]["n_timesteps"] == 300_000
+    with pytest.raises(SystemExit):
+        main(["--env", "Walker2d-v5", "--out", str(tmp_path)])
+    assert asked["Walker2d-v5"]["n_timesteps"] == 300_000 and asked["Walker2d-v5"]["n_episodes"] == 25
     assert asked["MountainToyCar-v1"]["n_timesteps"] is None  # rl-zoo's own budget
     with pytest.raises(SystemExit):
         main(["--env", "HalfCheetah-v5", "--algo", "sac", "--out", str(tmp_path)])

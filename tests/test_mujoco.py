@@ -180,8 +180,8 @@ def test_evaluation_gives_a_vecnormalize_model_the_observations_it_trained_on():
     assert evaluate(model, "Hopper-v5", 1, seed=7)["return_mean"] == pytest.approx(total, rel=1e-5)  # Monitor rounds
 
 
-# The shipped primitive tasks and their experts' algorithms; Walker2d's expert is still to come (docs/demos.md).
-MUJOCO_TASKS = {"HalfCheetah-v5": "ppo", "Hopper-v5": "sac"}
+# The shipped primitive tasks and their experts' algorithms (docs/demos.md).
+MUJOCO_TASKS = {"HalfCheetah-v5": "ppo", "Hopper-v5": "sac", "Walker2d-v5": "sac"}
 
 
 @pytest.mark.parametrize("env_id, algo", MUJOCO_TASKS.items())

@@ -4,7 +4,7 @@
 #
 # Keys other than rl-zoo's own (n_timesteps, policy, n_envs, normalize, env_wrapper, callback, ...) go to
 # HierGAIL's constructor. `demonstrations: null` takes the demonstrations bundled for the env id (the two toy
-# cars, Fetch, HalfCheetah and Hopper; Walker2d's do not ship yet); point an entry elsewhere with `-params demonstrations:"'/path/to/demos'"`
+# cars, Fetch, HalfCheetah, Hopper and Walker2d); point an entry elsewhere with `-params demonstrations:"'/path/to/demos'"`
 # (a folder written by imitation.data.serialize.save, docs/demos.md). See docs/zoo.md.
 MountainToyCar-v1:
   n_timesteps: !!float 1e6

@@ -31,7 +31,7 @@ COMMANDS = ("make", "inspect", "export-minari")
 DEFAULT_EPISODES = 60
 BUNDLED_EPISODES = {"FetchPickAndPlaceFlat-v1": 200, "Hopper-v5": 25, "HalfCheetah-v5": 25, "Walker2d-v5": 25}
 # The default expert's budget where the shipped set came from a checkpoint before rl-zoo's budget (docs/demos.md).
-BUNDLED_TIMESTEPS = {"HalfCheetah-v5": 800_000, "Hopper-v5": 300_000}
+BUNDLED_TIMESTEPS = {"HalfCheetah-v5": 800_000, "Hopper-v5": 300_000, "Walker2d-v5": 300_000}
 
 
 def build_parser() -> argparse.ArgumentParser:

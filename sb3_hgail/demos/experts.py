@@ -57,9 +57,10 @@ DEFAULT_EXPERT_ALGOS = {
     # An SB3 expert for Fetch takes 10 to 35 hours on a 2-core CPU (docs/demos.md); the scripted controller none.
     "FetchPickAndPlaceFlat-v1": "scripted",
     # The primitive tasks (the paper's Table 2): the zoo's tuned PPO, which runs at CPU speed, where it learns the
-    # task; on Hopper it learned to stand still, and SAC, slower a step on this CPU, hops (docs/demos.md).
+    # task; on Hopper it learned to stand still and on Walker2d it fell, and SAC, slower a step on this CPU, hops
+    # and walks (docs/demos.md).
     "HalfCheetah-v5": "ppo",
-    "Walker2d-v5": "ppo",
+    "Walker2d-v5": "sac",
     "Hopper-v5": "sac",
 }
 SCRIPTED = "scripted"

@@ -25,6 +25,7 @@ BUNDLED_ENV_IDS = (
     "FetchPickAndPlaceFlat-v1",
     "HalfCheetah-v5",
     "Hopper-v5",
+    "Walker2d-v5",
 )
 DEMOS_ENV_VAR = "SB3_HGAIL_DEMOS"
 # The action spaces whose demonstrations the loader can check value by value.
