@@ -255,7 +255,8 @@ def train_with_checkpoints(
         model.learn(chunk, reset_num_timesteps=model.num_timesteps == 0)
         progress["train_seconds"] += time.perf_counter() - start
         progress["timesteps"] = part["until_timesteps"] = int(model.num_timesteps)
-        model.save(model_path)
+        # HierGAIL reads its demonstrations again from their source on resume, so a checkpoint need not copy them.
+        model.save(model_path, **({"exclude": ["expert"]} if method == "hgail" else {}))
         if isinstance(env, VecNormalize):
             env.save(str(statistics_path))
         if part not in parts:

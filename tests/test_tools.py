@@ -1,6 +1,7 @@
 """The benchmark's results writer, the latent plot and the config loader."""
 
 import json
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -232,6 +233,9 @@ def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_p
         steps = unit["training_log"]["timesteps"]
         assert steps[-1] == 128 and min(steps) <= 64 < max(steps) and np.all(np.diff(steps) > 0), "both, in order"
     assert (HierGAIL if method == "hgail" else PPO).load(folder / "model.zip").num_timesteps == 128
+    if method == "hgail":  # read again from their source on resume, not copied into every checkpoint
+        with zipfile.ZipFile(folder / "model.zip") as saved:
+            assert "expert" not in json.loads(saved.read("data"))
 
 
 def test_a_gail_run_saves_and_loads_its_learner_and_discriminator_whole(tmp_path):
