@@ -37,7 +37,7 @@ def train_cvae(
     device = policy.device
     states = th.as_tensor(expert.observations, dtype=th.float32, device=device)
     actions = th.as_tensor(expert.actions, device=device)
-    optimizer = th.optim.Adam([*policy.parameters(), *posterior.parameters()], lr=learning_rate)
+    optimizer = th.optim.Adam([*policy.parameters(), *posterior.parameters()], lr=learning_rate, foreach=True)
     history = []
     for _ in range(epochs):
         losses = []

@@ -289,9 +289,9 @@ class HierGAIL(PPO):
         # Q_bar, the labelling copy of Q; only with label_tau < 1, so that zips saved without one load as they were.
         self.posterior_target = copy.deepcopy(self.posterior).requires_grad_(False) if self.label_tau < 1 else None
         self.discriminator = Discriminator(state_dim, self.action_space, self.aux_net_arch).to(self.device)
-        self.transition.optimizer = th.optim.Adam(self.transition.parameters(), lr=self.transition_lr)
-        self.posterior.optimizer = th.optim.Adam(self.posterior.parameters(), lr=self.posterior_lr)
-        self.discriminator.optimizer = th.optim.Adam(self.discriminator.parameters(), lr=self.disc_lr)
+        self.transition.optimizer = th.optim.Adam(self.transition.parameters(), lr=self.transition_lr, foreach=True)
+        self.posterior.optimizer = th.optim.Adam(self.posterior.parameters(), lr=self.posterior_lr, foreach=True)
+        self.discriminator.optimizer = th.optim.Adam(self.discriminator.parameters(), lr=self.disc_lr, foreach=True)
         if self.env is not None:
             self._attach(self.env)
 
