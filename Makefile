@@ -124,7 +124,8 @@ benchmark-fetch: $(STAMP)
 
 # The primitive MuJoCo tasks (the paper's Table 2) that have bundled demonstrations, one (method, seed) run at a
 # time as for Fetch, at the entries' budget (1M env steps for every method, half the paper's 2M). CVAE+T2M pre-trains as the toy cars do (50 epochs),
-# since the entries' pretrain_epochs is 0. Then HierGAIL's cost over PPO's, side by side, at a fifth of the budget.
+# since the entries' pretrain_epochs is 0. Then HierGAIL's cost over PPO's, side by side, at a fifth of the budget, at
+# HierGAIL's measured setting (Hopper's entry holds its own; HalfCheetah's is a tagged override, given to both).
 MUJOCO_TASKS := Hopper-v5 HalfCheetah-v5 Walker2d-v5
 # HierGAIL's measured settings beside the grid's (docs/benchmarks.md): Hopper with lambda_1 = 0.01; HalfCheetah
 # pre-trained by the CVAE (the mean only), under the demonstrations' fixed state statistics, the critic first.
@@ -143,9 +144,9 @@ benchmark-mujoco: $(STAMP)
 	  done; \
 	  $(PY) -m sb3_hgail.benchmark merge --task $$task || exit 1; \
 	  case $$task in \
-	    Hopper-v5) tag=-mi-0.01; measured='{"mi_coef": 0.01}';; \
-	    HalfCheetah-v5) tag=-pretrain; measured='$(CHEETAH_PRETRAIN)';; \
-	    *) tag=;; \
+	    Hopper-v5) tag=-mi-0.01; measured='{"mi_coef": 0.01}'; cost=;; \
+	    HalfCheetah-v5) tag=-pretrain; measured='$(CHEETAH_PRETRAIN)'; cost=$$measured;; \
+	    *) tag=; cost=;; \
 	  esac; \
 	  if [ -n "$$tag" ]; then \
 	    for seed in 0 1 2; do \
@@ -154,6 +155,6 @@ benchmark-mujoco: $(STAMP)
 	    done; \
 	    $(PY) -m sb3_hgail.benchmark merge --task $$task --tag=$$tag || exit 1; \
 	  fi; \
-	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --method hgail --ppo --workers 2 --tag=-cost \
-	    --timesteps 204800 || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --method hgail --ppo --workers 2 --tag=$${cost:+$$tag}-cost \
+	    --timesteps 204800 $${cost:+--hyperparams "$$cost"} || exit 1; \
 	done
