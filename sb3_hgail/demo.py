@@ -13,8 +13,8 @@ from pathlib import Path
 import torch as th
 
 TASK = "MountainToyCar-v1"
-# Half the benchmark's budget, which solves the task on seed 0 in under 5 minutes (docs/benchmarks.md has the rest).
-DEMO_TIMESTEPS = 500_000
+# The reliability runs' budget: 300k steps solve the task on seed 0 at the defaults (results/MountainToyCar-v1-cost-300k.json).
+DEMO_TIMESTEPS = 300_000
 
 
 def main(argv: list[str] | None = None) -> None:

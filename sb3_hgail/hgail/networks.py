@@ -12,6 +12,7 @@ from torch.distributions import Independent, Normal
 # A floor on the std keeps the NLL of a label on the wrong side of a sub-task switch bounded; without it the
 # fit of T to labels that flip spikes by orders of magnitude.
 LOG_STD_MIN, LOG_STD_MAX = -2.0, 2.0
+LOG_2PI = np.log(2 * np.pi)  # a NumPy float64, as np.log gives it: the log-densities keep their dtype and value
 INITIAL_LATENTS = ("uniform", "normal")
 
 
@@ -84,19 +85,24 @@ class TaskTransitionModel(GaussianHead):
         x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
         for layer in self._numpy_layers():
             x = layer(x)
-        mean, log_std = x[:, : self.latent_dim], np.clip(x[:, self.latent_dim :], self.log_std_min, LOG_STD_MAX)
+        d = self.latent_dim
+        # np.minimum(np.maximum()) is np.clip without its per-call overhead, the same values.
+        mean, log_std = x[:, :d], np.minimum(np.maximum(x[:, d:], self.log_std_min), LOG_STD_MAX)
         noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
         # The Gaussian's log-density at mean + std * noise.
-        log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * self.latent_dim * np.log(2 * np.pi)
+        log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * d * LOG_2PI
         return mean + np.exp(log_std) * noise, log_probs.astype(np.float32), mean
 
     def _numpy_layers(self) -> list:
-        # Every in-place update (optimiser step, load_state_dict) bumps a tensor's version; new storage moves its pointer.
-        linears = [layer for layer in self.net if isinstance(layer, nn.Linear)]
-        key = [(t.data_ptr(), t._version) for layer in linears for t in (layer.weight, layer.bias)]
-        if getattr(self, "_numpy_cache", (None,))[0] != key:
-            self._numpy_cache = (key, [_numpy_layer(layer) for layer in self.net])
-        return self._numpy_cache[1]
+        # Every in-place update of the weights (optimiser step, load_state_dict) bumps their version; new storage
+        # (.to(device)) moves their pointer. The tensors are looked up once, as walking the modules costs more.
+        cache = getattr(self, "_numpy_cache", None)
+        if cache is not None and [(t.data_ptr(), t._version) for t in cache[0]] == cache[1]:
+            return cache[2]
+        tensors = [t for layer in self.net if isinstance(layer, nn.Linear) for t in (layer.weight, layer.bias)]
+        key = [(t.data_ptr(), t._version) for t in tensors]
+        self._numpy_cache = (tensors, key, [_numpy_layer(layer) for layer in self.net])
+        return self._numpy_cache[2]
 
 
 def _numpy_layer(layer: nn.Module):
