@@ -125,18 +125,21 @@ benchmark-fetch: $(STAMP)
 # The primitive MuJoCo tasks (the paper's Table 2) that have bundled demonstrations, one (method, seed) run at a
 # time as for Fetch, at the entries' budget (1M env steps for every method, half the paper's 2M). CVAE+T2M pre-trains as the toy cars do (50 epochs),
 # since the entries' pretrain_epochs is 0. Then HierGAIL's cost over PPO's, side by side, at a fifth of the budget, at
-# HierGAIL's measured setting (Hopper's entry holds its own; HalfCheetah's is a tagged override, given to both).
+# HierGAIL's measured setting (Hopper's entry holds its own; HalfCheetah's and Walker2d's is a tagged override, given to both).
 MUJOCO_TASKS := Hopper-v5 HalfCheetah-v5 Walker2d-v5
-# HierGAIL's measured settings beside the grid's (docs/benchmarks.md): Hopper with lambda_1 = 0.01; HalfCheetah
-# pre-trained by the CVAE (the mean only), under the demonstrations' fixed state statistics, the critic first.
-CHEETAH_PRETRAIN := {"mi_coef": 0.01, "pretrain_epochs": 50, "pretrain_log_std": false, "critic_warmup_steps": 20480, "normalize": false, "normalize_states": true}
+# HierGAIL's measured settings (docs/benchmarks.md): Hopper with lambda_1 = 0.01, beside the grid's 0.1 (the committed
+# grid rows); HalfCheetah and Walker2d pre-trained by the CVAE (the mean only), under the demonstrations' fixed state
+# statistics, the critic first (HierGAIL runs there at this setting only).
+MUJOCO_PRETRAIN := {"mi_coef": 0.01, "pretrain_epochs": 50, "pretrain_log_std": false, "critic_warmup_steps": 20480, "normalize": false, "normalize_states": true}
 benchmark-mujoco: $(STAMP)
 	for task in $(MUJOCO_TASKS); do \
 	  if [ ! -f demos/$$task.manifest.json ]; then echo "$$task: no bundled demonstrations yet (docs/demos.md), skipped"; continue; fi; \
 	  grid=; if [ $$task = Hopper-v5 ]; then grid='{"mi_coef": 0.1}'; fi; \
 	  for seed in 0 1 2; do \
-	    $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --checkpoint-every 102400 \
-	      $${grid:+--hyperparams "$$grid"} && \
+	    if [ -n "$$grid" ]; then \
+	      $(PY) -m sb3_hgail.benchmark run --task $$task --method hgail --seed $$seed --checkpoint-every 102400 \
+	        --hyperparams "$$grid" || exit 1; \
+	    fi; \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method gail --seed $$seed --checkpoint-every 102400 && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method bc --seed $$seed && \
 	    $(PY) -m sb3_hgail.benchmark run --task $$task --method cvae_t2m --seed $$seed \
@@ -145,7 +148,7 @@ benchmark-mujoco: $(STAMP)
 	  $(PY) -m sb3_hgail.benchmark merge --task $$task || exit 1; \
 	  case $$task in \
 	    Hopper-v5) tag=-mi-0.01; measured='{"mi_coef": 0.01}'; cost=;; \
-	    HalfCheetah-v5) tag=-pretrain; measured='$(CHEETAH_PRETRAIN)'; cost=$$measured;; \
+	    HalfCheetah-v5 | Walker2d-v5) tag=-pretrain; measured='$(MUJOCO_PRETRAIN)'; cost=$$measured;; \
 	    *) tag=; cost=;; \
 	  esac; \
 	  if [ -n "$$tag" ]; then \
