@@ -3,11 +3,12 @@ Where HierGAIL's wall-clock time goes, beside PPO's at the same settings and bud
 
     python -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost
 
-Trains HierGAIL, then PPO, in this process on one thread, and times each part of HierGAIL's loop that PPO does not
-have: the CVAE pre-training, the task-transition wrapper's work at every env step (T's draws and the bookkeeping of
-c_{t-1} and log T), the updates of D, Q and T, and the learned reward. Writes ``<out>/<task>.json`` with the command
-and the versions. The parts are timed by wrapping the methods of the trained objects, which adds a few microseconds
-a call; ``python -m sb3_hgail.benchmark ... --ppo --workers 2`` is the cost measure without it.
+Trains HierGAIL, then PPO, in this process on one thread, and times the parts of each loop. A part named
+``parent/child`` is inside ``parent``: HierGAIL's rollouts hold the env steps (with T's draws, and the bare VecEnv
+under the wrapper: the wrapper's own work is the difference) and the updates of D and Q and the learned reward,
+which come between the rollout and PPO's update; its updates hold T's. Writes ``<out>/<task>.json`` with the
+command and the versions. The parts are timed by wrapping the methods of the trained objects, which adds about a
+microsecond a call; ``python -m sb3_hgail.benchmark ... --ppo --workers 2`` is the cost measure without it.
 """
 
 from __future__ import annotations
@@ -27,11 +28,12 @@ from sb3_hgail.demos.manifest import package_versions
 
 
 class Stopwatch:
-    """Seconds and calls per named part, from methods wrapped with :meth:`wrap`."""
+    """Seconds and calls per named part, from methods wrapped with :meth:`wrap`; ``running`` holds the parts in progress."""
 
     def __init__(self):
         self.seconds: dict[str, float] = defaultdict(float)
         self.calls: dict[str, int] = defaultdict(int)
+        self.running: set[str] = set()
 
     def wrap(self, owner: Any, method: str, part: str | Callable[[], str]) -> None:
         """Time each call of ``owner.method`` under ``part`` (a name, or a function that names the part of each call)."""
@@ -40,9 +42,11 @@ class Stopwatch:
 
         def timed(*args, **kwargs):
             key, start = name(), time.perf_counter()
+            self.running.add(key)
             try:
                 return inner(*args, **kwargs)
             finally:
+                self.running.discard(key)
                 self.seconds[key] += time.perf_counter() - start
                 self.calls[key] += 1
 
@@ -55,26 +59,30 @@ def profile(method: str, task: str, timesteps: int, seed: int, overrides: dict[s
 
     from sb3_hgail.baselines import build_learner
 
+    threads = th.get_num_threads()
     th.set_num_threads(1)
-    env, hyperparameters = make_task(task, seed, overrides, method=method)
-    model = build_learner(method, env, seed, hyperparameters)
-    watch = Stopwatch()
-    watch.wrap(model, "collect_rollouts", "rollouts, with HierGAIL's D, Q and reward")
-    watch.wrap(model, "train", "updates: PPO's, and HierGAIL's T")
-    if method == "hgail":
-        watch.wrap(model, "pretrain", "CVAE pre-training (Q, policy, then T)")
-        watch.wrap(model, "_train_discriminator", "D update")
-        watch.wrap(model, "_train_posterior", "Q update")
-        watch.wrap(model, "_learned_reward", "learned reward")
-        # pretrain() fits T too, in its own rounds, before it sets `pretrained`.
-        watch.wrap(model, "_train_transition", lambda: "T update" if model.pretrained else "T in pre-training")
-        watch.wrap(model.env, "step_wait", "env steps, with the wrapper")
-        watch.wrap(model.env.venv, "step_wait", "env steps, without the wrapper")
-        watch.wrap(model.env, "_draw", "T's draws in the wrapper")
-    start = time.perf_counter()
-    model.learn(timesteps)
-    total = time.perf_counter() - start
-    parts = {part: {"seconds": watch.seconds[part], "calls": watch.calls[part]} for part in watch.seconds}
+    try:
+        env, hyperparameters = make_task(task, seed, overrides, method=method)
+        model = build_learner(method, env, seed, hyperparameters)
+        watch = Stopwatch()
+        watch.wrap(model, "collect_rollouts", "rollouts")
+        watch.wrap(model, "train", "updates")
+        if method == "hgail":
+            watch.wrap(model, "pretrain", "pre-training")
+            watch.wrap(model, "_train_discriminator", "rollouts/D update")
+            watch.wrap(model, "_train_posterior", "rollouts/Q update")
+            watch.wrap(model, "_learned_reward", "rollouts/learned reward")
+            pretraining = lambda: "pre-training" in watch.running  # noqa: E731
+            watch.wrap(model, "_train_transition", lambda: "pre-training/T" if pretraining() else "updates/T")
+            watch.wrap(model.env, "step_wait", "rollouts/env steps")
+            watch.wrap(model.env.venv, "step_wait", "rollouts/env steps/bare VecEnv")
+            watch.wrap(model.env, "_draw", "rollouts/env steps/T's draws")  # resets included
+        start = time.perf_counter()
+        model.learn(timesteps)
+        total = time.perf_counter() - start
+    finally:
+        th.set_num_threads(threads)
+    parts = {part: {"seconds": watch.seconds[part], "calls": watch.calls[part]} for part in sorted(watch.seconds)}
     return {"method": method, "train_seconds": total, "parts": parts}
 
 
@@ -102,8 +110,9 @@ def main(argv: list[str] | None = None) -> None:
     path.write_text(json.dumps(report, indent=2))
     for run in runs:
         print(f"{run['method']}: {run['train_seconds']:.1f} s")
-        for part, timing in sorted(run["parts"].items(), key=lambda item: -item[1]["seconds"]):
-            print(f"  {part:45s} {timing['seconds']:8.2f} s  {timing['calls']:6d} calls")
+        for part, timing in run["parts"].items():  # sorted by name, so each part follows its parent
+            label = "  " * part.count("/") + part.rsplit("/", 1)[-1]
+            print(f"  {label:40s} {timing['seconds']:8.2f} s  {timing['calls']:6d} calls")
     print(f"HierGAIL / PPO: {report['hgail_over_ppo_time_ratio']:.2f}; wrote {path}")
 
 

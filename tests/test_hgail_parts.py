@@ -94,6 +94,10 @@ def test_acting_step_follows_every_change_of_the_transition_model():
     assert_matches_forward()
     t.load_state_dict(TaskTransitionModel(1, 1, [16, 16]).state_dict())
     assert_matches_forward()
+    t.load_state_dict(TaskTransitionModel(1, 1, [16, 16]).state_dict(), assign=True)  # new Parameters, not copies
+    assert_matches_forward()
+    t.net[0].weight = th.nn.Parameter(th.randn_like(t.net[0].weight))
+    assert_matches_forward()
 
 
 def test_beta_rises_when_kl_exceeds_limit_and_falls_to_zero_under_it():

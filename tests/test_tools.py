@@ -361,11 +361,13 @@ def test_results_and_manifests_name_the_commit_of_the_code_that_made_them(tmp_pa
     assert package_versions()["sb3-hgail-commit"].removesuffix("+dirty") == head.stdout.strip()
 
 
-def test_cost_profile_times_each_part_of_hiergail_once_a_call(tmp_path, capsys):
+@pytest.mark.parametrize("pretrain_epochs", [1, 0])
+def test_cost_profile_times_each_part_of_hiergail_once_a_call(pretrain_epochs, tmp_path, capsys):
     from sb3_hgail.cost import main as cost_main
 
-    unwrapped = dict(vars(HierGAIL))
-    overrides = {**TINY, "n_envs": 2, "n_steps": 16, "batch_size": 16, "pretrain_epochs": 1, "pretrain_transition_steps": 3}
+    unwrapped, threads = dict(vars(HierGAIL)), th.get_num_threads()
+    overrides = {**TINY, "n_envs": 2, "n_steps": 16, "batch_size": 16, "pretrain_epochs": pretrain_epochs}
+    overrides["pretrain_transition_steps"] = 3
     cost_main(
         ["--task", "MountainToyCar-v1", "--timesteps", "64", "--out", str(tmp_path), "--hyperparams", json.dumps(overrides)]
     )
@@ -375,16 +377,20 @@ def test_cost_profile_times_each_part_of_hiergail_once_a_call(tmp_path, capsys):
     )
     hgail, ppo = report["runs"]
     parts = hgail["parts"]
-    for part in ("D update", "Q update", "learned reward", "T update"):
+    for part in ("rollouts", "rollouts/D update", "rollouts/Q update", "rollouts/learned reward", "updates", "updates/T"):
         assert parts[part]["calls"] == 64 // (2 * 16), part  # once an iteration
-    assert parts["CVAE pre-training (Q, policy, then T)"]["calls"] == 1
-    assert parts["T in pre-training"]["calls"] == 3, "pre-training's rounds of transition_steps=1, apart from training's"
-    assert parts["env steps, with the wrapper"]["calls"] == parts["env steps, without the wrapper"]["calls"] == 64 // 2
-    assert parts["env steps, with the wrapper"]["seconds"] > parts["env steps, without the wrapper"]["seconds"]
-    loop = ("rollouts, with HierGAIL's D, Q and reward", "updates: PPO's, and HierGAIL's T")
-    pretrain = parts["CVAE pre-training (Q, policy, then T)"]["seconds"]
-    assert pretrain + sum(parts[p]["seconds"] for p in loop) <= hgail["train_seconds"]
-    assert set(ppo["parts"]) == set(loop)
+    if pretrain_epochs:
+        assert parts["pre-training"]["calls"] == 1
+        assert parts["pre-training/T"]["calls"] == 3, "pre-training's rounds of transition_steps=1, apart from training's"
+    else:
+        assert "pre-training" not in parts and "pre-training/T" not in parts
+    steps = parts["rollouts/env steps"]
+    assert steps["calls"] == parts["rollouts/env steps/bare VecEnv"]["calls"] == 64 // 2
+    assert parts["rollouts/env steps/T's draws"]["calls"] >= steps["calls"] + 1, "a draw at every step and at the reset"
+    for child, parent in [("rollouts/env steps/bare VecEnv", "rollouts/env steps"), ("updates/T", "updates")]:
+        assert parts[child]["seconds"] < parts[parent]["seconds"], child
+    assert set(ppo["parts"]) == {"rollouts", "updates"}
     assert report["hgail_over_ppo_time_ratio"] == pytest.approx(hgail["train_seconds"] / ppo["train_seconds"])
     assert dict(vars(HierGAIL)) == unwrapped, "the wrapping stays on the profiled model"
+    assert th.get_num_threads() == threads
     assert "HierGAIL / PPO" in capsys.readouterr().out

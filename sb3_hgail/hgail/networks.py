@@ -94,15 +94,18 @@ class TaskTransitionModel(GaussianHead):
         return mean + np.exp(log_std) * noise, log_probs.astype(np.float32), mean
 
     def _numpy_layers(self) -> list:
-        # Every in-place update of the weights (optimiser step, load_state_dict) bumps their version; new storage
-        # (.to(device)) moves their pointer. The tensors are looked up once, as walking the modules costs more.
+        # The linear layers' parameter dicts are looked up once, as walking the modules costs more than the check.
         cache = getattr(self, "_numpy_cache", None)
-        if cache is not None and [(t.data_ptr(), t._version) for t in cache[0]] == cache[1]:
-            return cache[2]
-        tensors = [t for layer in self.net if isinstance(layer, nn.Linear) for t in (layer.weight, layer.bias)]
-        key = [(t.data_ptr(), t._version) for t in tensors]
-        self._numpy_cache = (tensors, key, [_numpy_layer(layer) for layer in self.net])
+        if cache is None or _weights_key(cache[0]) != cache[1]:
+            parameters = [layer._parameters for layer in self.net if isinstance(layer, nn.Linear)]
+            self._numpy_cache = (parameters, _weights_key(parameters), [_numpy_layer(layer) for layer in self.net])
         return self._numpy_cache[2]
+
+
+def _weights_key(parameters: list[dict[str, nn.Parameter]]) -> list[tuple[int, int, int]]:
+    """Which tensors the weights are (a Parameter replaced), where they live (.to(device)) and how often they were
+    written in place (an optimiser step, load_state_dict): what changes whenever the weights do."""
+    return [(id(t), t.data_ptr(), t._version) for p in parameters for t in (p["weight"], p["bias"])]
 
 
 def _numpy_layer(layer: nn.Module):
