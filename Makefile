@@ -95,9 +95,23 @@ benchmark-reliability: $(STAMP)
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-hgail-seed$$seed.zip --env MountainToyCar-v1 \
 	    --episodes 100 > results/diagnose/MountainToyCar-v1-300k-hgail-seed$$seed.json || exit 1; \
 	done
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
+	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCarContinuous-v1 --tag=-300k-tbatch-1024.
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --seeds 4 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
+	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
+	  $(RELIABILITY) --task $$task --tag=-300k-tbatch-1024-beta-lr-0.1 \
+	    --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' && \
+	  $(RELIABILITY) --task $$task --tag=-300k-weak-tbatch-1024-beta-lr-0.1 \
+	    --hyperparams "{\"transition_batch_size\": 1024, \"beta_lr\": 0.1, \"demonstrations\": \"demos/weak/$$task\"}" || exit 1; \
+	done
+	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.zip \
+	  --env MountainToyCar-v1 --episodes 100 > results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	    --tag=-cost-300k-tbatch-1024-beta-lr-0.1 --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
+	  $(PY) -m sb3_hgail.cost --task $$task --timesteps 3e5 --out results/cost || exit 1; \
 	done
 
 # FetchPickAndPlace, one (method, seed) run at a time, each with its own results file in results/runs/. HierGAIL and
