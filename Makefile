@@ -111,8 +111,11 @@ benchmark-reliability: $(STAMP)
 	    --tag=-cost-300k || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k-tbatch-1024-beta-lr-0.1 --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
-	  $(PY) -m sb3_hgail.cost --task $$task --timesteps 3e5 --out results/cost || exit 1; \
 	done
+	# Where the cost goes: the two cars' profiles side by side, as committed (results/cost/).
+	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost & \
+	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost; \
+	status=$$?; wait $$! && exit $$status
 
 # FetchPickAndPlace, one (method, seed) run at a time, each with its own results file in results/runs/. HierGAIL and
 # PPO checkpoint to results/checkpoints/ and the same command resumes them; spread the runs over machines as
