@@ -104,6 +104,8 @@ benchmark-reliability: $(STAMP)
 	  $(RELIABILITY) --task $$task --tag=-300k-weak-tbatch-1024-beta-lr-0.1 \
 	    --hyperparams "{\"transition_batch_size\": 1024, \"beta_lr\": 0.1, \"demonstrations\": \"demos/weak/$$task\"}" || exit 1; \
 	done
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-tbatch-1024 \
+	  --hyperparams '{"transition_batch_size": 1024, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.zip \
 	  --env MountainToyCar-v1 --episodes 100 > results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
