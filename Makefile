@@ -97,7 +97,8 @@ benchmark-reliability: $(STAMP)
 	done
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
 	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCarContinuous-v1 --tag=-300k-tbatch-1024.
-	$(RELIABILITY) --task MountainToyCarContinuous-v1 --seeds 4 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-tbatch-1024-beta-lr-0.1 \
 	    --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' && \
