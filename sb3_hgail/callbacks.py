@@ -56,6 +56,7 @@ DEFAULT_HPARAMS = (
     "posterior_epochs",
     "transition_steps",
     "transition_batch_size",
+    "transition_horizon",
     "aux_batch_size",
     "aux_net_arch",
     "pretrain_epochs",

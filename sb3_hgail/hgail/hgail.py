@@ -33,6 +33,7 @@ from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.common.validation import Range, check_choice, check_hyperparameters, check_layer_sizes
 from sb3_hgail.hgail.losses import (
     DISC_REWARDS,
+    TransitionStats,
     discriminator_loss,
     discriminator_reward,
     gradient_penalty,
@@ -71,6 +72,7 @@ HYPERPARAMETER_RANGES = {
     "disc_epochs": AT_LEAST_ONE,
     "posterior_epochs": AT_LEAST_ONE,
     "transition_steps": AT_LEAST_ONE,
+    "transition_horizon": AT_LEAST_ONE,
     "transition_batch_size": BATCH_SIZE,
     "aux_batch_size": AT_LEAST_ONE,
     "pretrain_epochs": COUNT,
@@ -141,6 +143,10 @@ class HierGAIL(PPO):
     :param transition_steps: gradient steps on T per iteration (phase 2)
     :param transition_batch_size: demonstration steps per gradient step on T; ``None`` uses them all (the
         benchmarked default; minibatches are faster but were less reliable across seeds in our runs)
+    :param transition_horizon: steps of T's own mean chain that each gradient step on T is unrolled over: 1 is eq. (5),
+        T reads each c_hat_{t-1} from Q; above 1, T reads Q's label at the first step of each window of that many
+        demonstration steps and its own mean of the step before at the others, as deterministic acting reads it, and
+        learns Q's labels at every step through the chain (the batch is then that many windows' steps in all)
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -193,6 +199,7 @@ class HierGAIL(PPO):
         posterior_epochs: int = 2,
         transition_steps: int = 5,
         transition_batch_size: int | None = None,
+        transition_horizon: int = 1,
         aux_batch_size: int = 256,
         aux_net_arch: list[int] | None = None,
         pretrain_epochs: int = 50,
@@ -241,6 +248,7 @@ class HierGAIL(PPO):
         self.disc_gradient_penalty, self.disc_input_noise = disc_gradient_penalty, disc_input_noise
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
         self.aux_batch_size, self.transition_batch_size = aux_batch_size, transition_batch_size
+        self.transition_horizon = transition_horizon
         self.aux_net_arch = [64, 64] if aux_net_arch is None else list(aux_net_arch)
         self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
         self.pretrain_transition_batch_size = pretrain_transition_batch_size
@@ -583,11 +591,7 @@ class HierGAIL(PPO):
         r = marginal(self.latent_dim, self.device)
         i_c = self.information_limit
         for _ in range(self.transition_steps if steps is None else steps):
-            batch = slice(None)
-            if batch_size is not None:
-                batch = th.randint(len(states), (min(batch_size, len(states)),), device=self.device)
-            dist = self.transition(previous[batch], states[batch])
-            stats = transition_loss(dist, labels[batch], r, self.beta, i_c)
+            stats = self._transition_chain_loss(states, labels, previous, batch_size, r, i_c)
             self.transition.optimizer.zero_grad()
             stats.loss.backward()
             self.transition.optimizer.step()
@@ -596,6 +600,27 @@ class HierGAIL(PPO):
         self.logger.record("train/transition_kl", stats.kl.item())
         self.logger.record("train/beta", self.beta)
         self.logger.record("train/I_c", i_c)
+
+    def _transition_chain_loss(self, states, labels, previous, batch_size: int | None, r, i_c: float) -> TransitionStats:
+        """
+        T's Lagrangian on a batch of windows of ``transition_horizon`` demonstration steps, averaged over their steps.
+        The first step of a window reads c_hat_{t-1}; each later one T's own mean of the step before, or a fresh
+        c_{-1} where an episode starts, so that the gradient reaches T through its mean chain.
+        """
+        horizon, n = self.transition_horizon, len(states)
+        if horizon == 1 and batch_size is None:
+            return transition_loss(self.transition(previous, states), labels, r, self.beta, i_c)
+        windows = -(-n // horizon) if batch_size is None else max(1, min(batch_size, n) // horizon)
+        rows = th.randint(n - horizon + 1, (windows,), device=self.device)
+        starts = th.as_tensor(self.expert.episode_starts, device=self.device)
+        dist, total = None, None
+        for _ in range(horizon):
+            chain = previous[rows] if dist is None else th.where(starts[rows, None], previous[rows], dist.mean)
+            dist = self.transition(chain, states[rows])
+            step = transition_loss(dist, labels[rows], r, self.beta, i_c)
+            total = step if total is None else TransitionStats(*(a + b for a, b in zip(total, step, strict=True)))
+            rows = rows + 1
+        return TransitionStats(*(value / horizon for value in total))
 
     # Acting: the latent is the recurrent state, carried across calls as in sb3-contrib's RecurrentPPO.
 
