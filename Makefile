@@ -87,13 +87,13 @@ benchmark-reliability: $(STAMP)
 	  --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
 	for seed in 5 7; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.zip \
-	    --env MountainToyCar-v1 --episodes 100 > results/diagnose/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.json || exit 1; \
+	    --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.json || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-sampled-labels --hyperparams '{"transition_labels": "sample"}'
 	for seed in 1 2 4 7 8; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-hgail-seed$$seed.zip --env MountainToyCar-v1 \
-	    --episodes 100 > results/diagnose/MountainToyCar-v1-300k-hgail-seed$$seed.json || exit 1; \
+	    --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-hgail-seed$$seed.json || exit 1; \
 	done
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
 	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCarContinuous-v1 --tag=-300k-tbatch-1024.
@@ -108,7 +108,7 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-tbatch-1024 \
 	  --hyperparams '{"transition_batch_size": 1024, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.zip \
-	  --env MountainToyCar-v1 --episodes 100 > results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
+	  --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k || exit 1; \
@@ -139,7 +139,7 @@ benchmark-fetch: $(STAMP)
 	  --tag=-cost --timesteps 307200 --hyperparams '{"save_demonstrations": false}'
 	for seed in 0 1 2; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/FetchPickAndPlaceFlat-v1-hgail-seed$$seed.zip --env FetchPickAndPlaceFlat-v1 \
-	    > results/diagnose/FetchPickAndPlaceFlat-v1-hgail-seed$$seed.json || exit 1; \
+	    --out results/diagnose/FetchPickAndPlaceFlat-v1-hgail-seed$$seed.json || exit 1; \
 	done
 
 # The primitive MuJoCo tasks (the paper's Table 2) that have bundled demonstrations, one (method, seed) run at a

@@ -5,7 +5,8 @@ What D, Q and T of a trained HierGAIL model do, on its demonstrations and on epi
 
 Prints, as JSON: D's probability of "expert" and its accuracy on the demonstrations and on the agent's steps
 (deterministic episodes, latent carried), Q's log-likelihood of the agent's latents, T's NLL of Q's labels and
-KL(T || r) on the demonstrations against I_c, beta, and T's gain (``transition_gain``). Then the success rate as
+KL(T || r) on the demonstrations against I_c, beta, T's gain (``transition_gain``) and how well its own mean chain
+follows its labels (``mean_chain_agreement``). Then the success rate as
 training acts (latents drawn from T, actions from the policy), and with latents drawn but the policy's mode, which
 tells a training success below the evaluation's apart by its cause: T's draws or the policy's.
 """
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -22,7 +24,7 @@ from gymnasium import spaces
 
 from sb3_hgail.common.expert import reread_expert_data
 from sb3_hgail.hgail.losses import transition_loss
-from sb3_hgail.hgail.networks import marginal
+from sb3_hgail.hgail.networks import initial_latents, marginal
 
 # How training acts, and half-way: latents drawn from T with the policy's mode.
 SAMPLED_ACTING = {
@@ -49,6 +51,26 @@ def transition_gain(model: Any) -> float:
     # Each row's mean depends on its own c_{t-1} alone, so the gradient of the sum holds each row's diagonal.
     (grad,) = th.autograd.grad(mean.sum(dim=0), previous, th.eye(model.latent_dim, device=model.device), is_grads_batched=True)
     return float(th.stack([grad[j, :, j] for j in range(model.latent_dim)]).mean())
+
+
+def mean_chain_agreement(model: Any) -> float:
+    """
+    The share of demonstration steps (and latent dimensions) where T's own mean chain, run along the demonstration
+    states from c_{-1} = the initial latent's mean as in deterministic acting, has the sign of the step's label, the
+    labels T learns from (Q's means, or its slow copy's). One-step fits (T's NLL) read each c_hat_{t-1} from the
+    labels; this reads T's own means. Draws no random numbers, as :func:`transition_gain`.
+    """
+    states, actions = model._expert_tensors()
+    with th.no_grad():
+        labels = model.labeller(states, actions).mean
+    start_latent = initial_latents(1, model.latent_dim, model.initial_latent, np.random.default_rng(0), True)
+    latent, agree = None, []
+    with th.no_grad():
+        for t, start in enumerate(model.expert.episode_starts):
+            previous = th.as_tensor(start_latent, device=model.device) if start or latent is None else latent
+            latent = model.transition(previous, states[t : t + 1]).mean
+            agree.append((th.sign(latent) == th.sign(labels[t : t + 1])).float().mean().item())
+    return float(np.mean(agree))
 
 
 def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) -> dict[str, float]:
@@ -91,6 +113,7 @@ def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) 
         "information_limit": float(model.information_limit),
         "beta": float(model.beta),
         "transition_gain": transition_gain(model),
+        "mean_chain_agreement": mean_chain_agreement(model),
         **{
             f"success_rate_{name}": float(
                 np.mean([latent_episode(model, env_id, seed + i, **acting)["success"] for i in range(n_episodes)])
@@ -108,10 +131,15 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("model", help="a saved HierGAIL zip")
     parser.add_argument("--env", required=True, help="env id of its episodes")
     parser.add_argument("--episodes", type=int, default=10, help="episodes of each way of acting (default: %(default)s)")
+    parser.add_argument("--out", type=Path, help="also write the JSON to this file")
     args = parser.parse_args(argv)
     th.set_num_threads(1)
     model = HierGAIL.load(args.model, env=saved_statistics(args.model, args.env))
-    print(json.dumps(diagnose(model, args.env, args.episodes), indent=2))
+    text = json.dumps(diagnose(model, args.env, args.episodes), indent=2)
+    print(text)
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text + "\n")
 
 
 if __name__ == "__main__":

@@ -574,6 +574,60 @@ def test_train_transition_fits_the_labelled_demonstrations(toy_car_demos):
     assert model.beta == 0.0
 
 
+class StepUp(nn.Module):
+    """A T whose mean is c_{t-1} + 1 with std 1, so that the mean it reads at each step says how far it has unrolled."""
+
+    def forward(self, previous, states):
+        return Independent(Normal(previous + 1, th.ones_like(previous)), 1)
+
+
+@pytest.mark.parametrize("batch_size", [None, 64])
+def test_transition_horizon_unrolls_t_on_its_own_mean_and_restarts_at_episode_starts(toy_car_demos, batch_size):
+    """Above 1, step k of each window reads T's mean of step k-1 (here k, so the NLL of label 0 is (k+1)^2 / 2 plus
+    log sqrt(2 pi)), except where an episode starts, where it reads the fresh c_{-1} as at the window's first step."""
+    model = quiet(tiny_model(demos=toy_car_demos, transition_horizon=4))
+    model.transition = StepUp()
+    states = model._expert_tensors()[0]
+    zeros = th.zeros(len(states), 1)
+    r, constant = marginal(1, "cpu"), 0.5 * math.log(2 * math.pi)
+    one_episode = np.zeros(len(states), dtype=bool)
+    for starts, expected in ((one_episode, (1 + 4 + 9 + 16) / 8), (~one_episode, 0.5)):
+        model.expert = model.expert._replace(episode_starts=starts)
+        stats = model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0)
+        assert stats.nll.item() == pytest.approx(expected + constant)
+    model.transition_horizon = 1  # eq. (5): every step reads c_hat_{t-1}
+    model.expert = model.expert._replace(episode_starts=one_episode)
+    assert model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0).nll.item() == pytest.approx(0.5 + constant)
+    with pytest.raises(ValueError, match="transition_horizon"):
+        tiny_model(demos=toy_car_demos, transition_horizon=0)
+
+
+def own_mean_chain_accuracy(model: HierGAIL) -> float:
+    """The share of demonstration steps where T's own mean chain, from c_{-1} = 0 as in deterministic acting, has
+    the sign of the step's label."""
+    states, labels, _ = model._transition_inputs()
+    latent, hits = th.zeros(1, 1), []
+    with th.no_grad():
+        for t, start in enumerate(model.expert.episode_starts):
+            latent = model.transition(th.zeros(1, 1) if start else latent, states[t : t + 1]).mean
+            hits.append(bool(th.sign(latent[0, 0]) == labels[t, 0]))
+    return float(np.mean(hits))
+
+
+def test_transition_horizon_makes_t_s_own_mean_chain_follow_the_labels(toy_car_demos):
+    """Fitted one step at a time, T copies each c_hat_{t-1} it is given, yet its own mean chain loses the sub-task;
+    unrolled over 8 steps of that chain, it follows the labels where deterministic acting reads it."""
+    accuracy = {}
+    for horizon in (1, 8):
+        model = quiet(tiny_model(demos=toy_car_demos, transition_lr=1e-2, transition_horizon=horizon, kl_limit=100.0))
+        model.posterior = ActionLabels()
+        for _ in range(100):
+            model._train_transition(None)
+        accuracy[horizon] = own_mean_chain_accuracy(model)
+    assert accuracy[8] > 0.8, accuracy
+    assert accuracy[8] > accuracy[1] + 0.2, accuracy
+
+
 def test_sampled_labels_are_fresh_draws_from_the_posterior(toy_car_demos):
     """transition_labels="sample" takes eq. (5)'s expectation under Q by drawing the labels, "mean" takes Q's mean."""
     model = quiet(tiny_model(demos=toy_car_demos, transition_labels="sample"))

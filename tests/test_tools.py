@@ -297,8 +297,11 @@ def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tm
     assert np.isfinite([report["transition_kl"], report["transition_nll_of_labels"]]).all()
     assert {report["success_rate_as_in_training"], report["success_rate_latents_drawn"]} <= {0.0, 1.0}
     model.save(tmp_path / "model.zip")
-    diagnose_main([str(tmp_path / "model.zip"), "--env", "MountainToyCar-v1", "--episodes", "1"])
+    assert 0.0 <= report["mean_chain_agreement"] <= 1.0
+    out = tmp_path / "diagnosis" / "model.json"
+    diagnose_main([str(tmp_path / "model.zip"), "--env", "MountainToyCar-v1", "--episodes", "1", "--out", str(out)])
     assert json.loads(capsys.readouterr().out)["beta"] == pytest.approx(model.beta)
+    assert json.loads(out.read_text())["beta"] == pytest.approx(model.beta)
 
 
 def test_transition_gain_is_how_much_of_the_previous_latent_t_carries_over(toy_car_demos):
@@ -324,6 +327,30 @@ def test_transition_gain_is_how_much_of_the_previous_latent_t_carries_over(toy_c
         model = tiny_model(demos=toy_car_demos, latent_dim=len(gains))
         model.transition = LinearTransition(gains)
         assert transition_gain(model) == pytest.approx(expected, abs=1e-6)
+
+
+def test_mean_chain_agreement_runs_t_on_its_own_means_from_each_episode_s_start(toy_car_demos):
+    from test_contract import ActionLabels
+    from test_hgail import tiny_model
+    from torch import nn
+    from torch.distributions import Independent, Normal
+
+    from sb3_hgail.diagnose import mean_chain_agreement
+
+    class Flip(nn.Module):
+        """mean = 1 - c_{t-1}: from c_{-1} = 0 the chain reads 1, 0, 1, 0, ... from each episode's start."""
+
+        def forward(self, previous, states):
+            return Independent(Normal(1 - previous, th.ones_like(previous)), 1)
+
+    model = tiny_model(demos=toy_car_demos)
+    model.posterior = ActionLabels()  # +1 on a push right, -1 otherwise
+    model.transition = Flip()
+    starts = model.expert.episode_starts
+    steps_in = np.concatenate([np.arange(n) for n in np.diff(np.append(np.flatnonzero(starts), len(starts)))])
+    pushes_right = model.expert.actions == 2
+    assert 0 < pushes_right.mean() < 1 and (np.diff(np.flatnonzero(starts)) % 2 == 1).any()
+    assert mean_chain_agreement(model) == pytest.approx(np.mean((steps_in % 2 == 0) & pushes_right))
 
 
 def test_success_stability_finds_the_first_full_window_at_0_95_and_the_lowest_after():
