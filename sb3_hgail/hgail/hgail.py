@@ -26,6 +26,7 @@ from stable_baselines3.common.save_util import load_from_zip_file, recursive_set
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tensor, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
+from torch.distributions import Independent, Normal
 
 from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
@@ -146,7 +147,8 @@ class HierGAIL(PPO):
     :param transition_horizon: steps of T's own mean chain that each gradient step on T is unrolled over: 1 is eq. (5),
         T reads each c_hat_{t-1} from Q; above 1, T reads Q's label at the first step of each window of that many
         demonstration steps and its own mean of the step before at the others, as deterministic acting reads it, and
-        learns Q's labels at every step through the chain (the batch is then that many windows' steps in all)
+        learns Q's labels through the chain: its mean at every step, its std at the first, as eq. (5) fits it (the
+        batch is then that many windows' steps in all)
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -605,7 +607,9 @@ class HierGAIL(PPO):
         """
         T's Lagrangian on a batch of windows of ``transition_horizon`` demonstration steps, averaged over their steps.
         The first step of a window reads c_hat_{t-1}; each later one T's own mean of the step before, or a fresh
-        c_{-1} where an episode starts, so that the gradient reaches T through its mean chain.
+        c_{-1} where an episode starts, so that the gradient reaches T through its mean chain. The later steps train
+        T's mean alone: what deterministic acting follows is the chain of means, while each draw's spread is a
+        one-step matter, and a chain that strays would otherwise widen T's std and so the noise of every draw.
         """
         horizon, n = self.transition_horizon, len(states)
         if horizon == 1 and batch_size is None:
@@ -616,8 +620,10 @@ class HierGAIL(PPO):
         dist, total = None, None
         for _ in range(horizon):
             chain = previous[rows] if dist is None else th.where(starts[rows, None], previous[rows], dist.mean)
-            dist = self.transition(chain, states[rows])
-            step = transition_loss(dist, labels[rows], r, self.beta, i_c)
+            fitted = dist = self.transition(chain, states[rows])
+            if total is not None:  # T's std stays eq. (5)'s, one step from a label; its chain trains the mean alone
+                fitted = Independent(Normal(dist.mean, dist.stddev.detach(), validate_args=False), 1, validate_args=False)
+            step = transition_loss(fitted, labels[rows], r, self.beta, i_c)
             total = step if total is None else TransitionStats(*(a + b for a, b in zip(total, step, strict=True)))
             rows = rows + 1
         return TransitionStats(*(value / horizon for value in total))
