@@ -61,14 +61,12 @@ def mean_chain_agreement(model: Any) -> float:
     labels; this reads T's own means. Draws no random numbers, as :func:`transition_gain`.
     """
     states, actions = model._expert_tensors()
+    start = th.as_tensor(initial_latents(1, model.latent_dim, model.initial_latent, None, True), device=model.device)
+    latent, agree = start, []
     with th.no_grad():
         labels = model.labeller(states, actions).mean
-    start_latent = initial_latents(1, model.latent_dim, model.initial_latent, np.random.default_rng(0), True)
-    latent, agree = None, []
-    with th.no_grad():
-        for t, start in enumerate(model.expert.episode_starts):
-            previous = th.as_tensor(start_latent, device=model.device) if start or latent is None else latent
-            latent = model.transition(previous, states[t : t + 1]).mean
+        for t, episode_start in enumerate(model.expert.episode_starts):
+            latent = model.transition(start if episode_start else latent, states[t : t + 1]).mean
             agree.append((th.sign(latent) == th.sign(labels[t : t + 1])).float().mean().item())
     return float(np.mean(agree))
 
