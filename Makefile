@@ -109,6 +109,25 @@ benchmark-reliability: $(STAMP)
 	  --hyperparams '{"transition_batch_size": 1024, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.zip \
 	  --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
+	# T unrolled over its own mean chain, with the slow labels; then the mean chain's agreement with T's labels.
+	for horizon in 8 4; do \
+	  $(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-horizon-$$horizon-beta-lr-0.1 \
+	    --hyperparams "{\"label_tau\": 0.05, \"transition_horizon\": $$horizon, \"beta_lr\": 0.1}" || exit 1; \
+	done
+	# Stopped after 3 seeds, then merged: benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-4-beta-lr-0.1 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-horizon-4-beta-lr-0.1 \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
+	for run in tbatch-1024-beta-lr-0.1 label-tau-0.05-horizon-8-beta-lr-0.1; do \
+	  for seed in 0 1 2 3 4 5 6 7 8 9; do \
+	    $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$run-hgail-seed$$seed.zip --env MountainToyCar-v1 \
+	      --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-$$run-hgail-seed$$seed.json || exit 1; \
+	  done; \
+	done
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k || exit 1; \
