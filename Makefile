@@ -114,8 +114,8 @@ benchmark-reliability: $(STAMP)
 	  $(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-horizon-$$horizon-beta-lr-0.1 \
 	    --hyperparams "{\"label_tau\": 0.05, \"transition_horizon\": $$horizon, \"beta_lr\": 0.1}" || exit 1; \
 	done
-	# Stopped after 3 seeds, then merged: benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1.
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
+	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-4-beta-lr-0.1 --hyperparams \

@@ -28,6 +28,7 @@ from torch.distributions import Independent, Normal
 from sb3_hgail import HierGAIL, LatentSlotVecEnv
 from sb3_hgail.common.expert import expert_data
 from sb3_hgail.demos import load
+from sb3_hgail.diagnose import mean_chain_agreement
 from sb3_hgail.hgail.losses import importance_weights
 from sb3_hgail.hgail.networks import LOG_STD_MIN, Discriminator, Posterior, TaskTransitionModel, marginal
 
@@ -602,16 +603,35 @@ def test_transition_horizon_unrolls_t_on_its_own_mean_and_restarts_at_episode_st
         tiny_model(demos=toy_car_demos, transition_horizon=0)
 
 
-def own_mean_chain_accuracy(model: HierGAIL) -> float:
-    """The share of demonstration steps where T's own mean chain, from c_{-1} = 0 as in deterministic acting, has
-    the sign of the step's label."""
-    states, labels, _ = model._transition_inputs()
-    latent, hits = th.zeros(1, 1), []
-    with th.no_grad():
-        for t, start in enumerate(model.expert.episode_starts):
-            latent = model.transition(th.zeros(1, 1) if start else latent, states[t : t + 1]).mean
-            hits.append(bool(th.sign(latent[0, 0]) == labels[t, 0]))
-    return float(np.mean(hits))
+class Shifted(nn.Module):
+    """A T with its own mean offset and log-std: mean = c_{t-1} + shift, std = exp(log_std)."""
+
+    def __init__(self):
+        super().__init__()
+        self.shift, self.log_std = nn.Parameter(th.tensor(2.0)), nn.Parameter(th.tensor(0.0))
+
+    def forward(self, previous, states):
+        return Independent(Normal(previous + self.shift, self.log_std.exp().expand_as(previous)), 1)
+
+
+def test_transition_horizon_fits_t_s_std_at_a_window_s_first_step_only(toy_car_demos):
+    """From label 0 the chain's means are 2, 4, 6, 8; d NLL / d log_std at std 1 is 1 - error^2, so the first step
+    alone gives (1 - 4) / 4 averaged over the window, and the mean's gradient counts every step."""
+    model = quiet(tiny_model(demos=toy_car_demos, transition_horizon=4))
+    model.transition = Shifted()
+    model.expert = model.expert._replace(episode_starts=np.zeros(len(model.expert.episode_starts), dtype=bool))
+    states = model._expert_tensors()[0]
+    zeros = th.zeros(len(states), 1)
+    model._transition_chain_loss(states, zeros, zeros, 64, marginal(1, "cpu"), 2.0).loss.backward()
+    assert model.transition.log_std.grad.item() == pytest.approx((1 - 4) / 4)
+    # d/d shift of (k * shift)^2 / 2, k = 1..4, averaged: shift * (1 + 4 + 9 + 16) / 4
+    assert model.transition.shift.grad.item() == pytest.approx(2.0 * 30 / 4)
+
+
+def test_transition_horizon_longer_than_the_demonstrations_is_refused(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos, transition_horizon=10**6)
+    with pytest.raises(ValueError, match="transition_horizon=1000000 is longer than the demonstrations"):
+        model.learn(64)
 
 
 def test_transition_horizon_makes_t_s_own_mean_chain_follow_the_labels(toy_car_demos):
@@ -623,7 +643,7 @@ def test_transition_horizon_makes_t_s_own_mean_chain_follow_the_labels(toy_car_d
         model.posterior = ActionLabels()
         for _ in range(100):
             model._train_transition(None)
-        accuracy[horizon] = own_mean_chain_accuracy(model)
+        accuracy[horizon] = mean_chain_agreement(model)
     assert accuracy[8] > 0.8, accuracy
     assert accuracy[8] > accuracy[1] + 0.2, accuracy
 

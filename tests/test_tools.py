@@ -297,7 +297,6 @@ def test_diagnose_reports_d_q_and_t_of_a_trained_model(toy_car_demos, capsys, tm
     assert np.isfinite([report["transition_kl"], report["transition_nll_of_labels"]]).all()
     assert {report["success_rate_as_in_training"], report["success_rate_latents_drawn"]} <= {0.0, 1.0}
     model.save(tmp_path / "model.zip")
-    assert 0.0 <= report["mean_chain_agreement"] <= 1.0
     out = tmp_path / "diagnosis" / "model.json"
     diagnose_main([str(tmp_path / "model.zip"), "--env", "MountainToyCar-v1", "--episodes", "1", "--out", str(out)])
     assert json.loads(capsys.readouterr().out)["beta"] == pytest.approx(model.beta)

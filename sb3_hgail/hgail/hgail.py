@@ -147,8 +147,9 @@ class HierGAIL(PPO):
     :param transition_horizon: steps of T's own mean chain that each gradient step on T is unrolled over: 1 is eq. (5),
         T reads each c_hat_{t-1} from Q; above 1, T reads Q's label at the first step of each window of that many
         demonstration steps and its own mean of the step before at the others, as deterministic acting reads it, and
-        learns Q's labels through the chain: its mean at every step, its std at the first, as eq. (5) fits it (the
-        batch is then that many windows' steps in all)
+        learns Q's labels through the chain (the later steps' loss reaches T through its mean only). The windows are
+        drawn at random, ``transition_batch_size // transition_horizon`` of them, or with ``None`` as many as it takes
+        to cover about as many steps as the demonstrations hold, drawn with replacement rather than each step once
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -332,6 +333,11 @@ class HierGAIL(PPO):
         total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
         if self.expert is None:  # loaded from a zip saved without them
             self.expert = reread_expert_data(self.demonstrations_source, self.state_space, self.action_space)
+        if self.transition_horizon > len(self.expert.observations):
+            raise ValueError(
+                f"transition_horizon={self.transition_horizon} is longer than the demonstrations "
+                f"({len(self.expert.observations)} steps): T cannot be unrolled over them; pass at most that many"
+            )
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
             if vec_normalize is not None and vec_normalize.training and vec_normalize.norm_obs:
@@ -607,9 +613,10 @@ class HierGAIL(PPO):
         """
         T's Lagrangian on a batch of windows of ``transition_horizon`` demonstration steps, averaged over their steps.
         The first step of a window reads c_hat_{t-1}; each later one T's own mean of the step before, or a fresh
-        c_{-1} where an episode starts, so that the gradient reaches T through its mean chain. The later steps train
-        T's mean alone: what deterministic acting follows is the chain of means, while each draw's spread is a
-        one-step matter, and a chain that strays would otherwise widen T's std and so the noise of every draw.
+        c_{-1} where an episode starts, so that the gradient reaches T through its mean chain. The later steps' loss
+        reaches T through its mean alone (its std detached there): what deterministic acting follows is the chain of
+        means, while each draw's spread is a one-step matter. T's mean and std share their hidden layers, so the chain
+        still moves those.
         """
         horizon, n = self.transition_horizon, len(states)
         if horizon == 1 and batch_size is None:
@@ -621,7 +628,7 @@ class HierGAIL(PPO):
         for _ in range(horizon):
             chain = previous[rows] if dist is None else th.where(starts[rows, None], previous[rows], dist.mean)
             fitted = dist = self.transition(chain, states[rows])
-            if total is not None:  # T's std stays eq. (5)'s, one step from a label; its chain trains the mean alone
+            if total is not None:  # past a window's first step, the loss reaches T through its mean alone
                 fitted = Independent(Normal(dist.mean, dist.stddev.detach(), validate_args=False), 1, validate_args=False)
             step = transition_loss(fitted, labels[rows], r, self.beta, i_c)
             total = step if total is None else TransitionStats(*(a + b for a, b in zip(total, step, strict=True)))
