@@ -26,7 +26,6 @@ from stable_baselines3.common.save_util import load_from_zip_file, recursive_set
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tensor, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
-from torch.distributions import Independent, Normal
 
 from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
@@ -43,7 +42,14 @@ from sb3_hgail.hgail.losses import (
     transition_loss,
     update_beta,
 )
-from sb3_hgail.hgail.networks import Discriminator, Posterior, TaskTransitionModel, initial_latents, marginal
+from sb3_hgail.hgail.networks import (
+    Discriminator,
+    Posterior,
+    TaskTransitionModel,
+    diagonal_gaussian,
+    initial_latents,
+    marginal,
+)
 from sb3_hgail.hgail.rollout import LatentRolloutBuffer, LatentRolloutCallback
 from sb3_hgail.hgail.wrapper import LatentSlotVecEnv, TaskTransitionVecEnv
 
@@ -629,7 +635,7 @@ class HierGAIL(PPO):
             chain = previous[rows] if dist is None else th.where(starts[rows, None], previous[rows], dist.mean)
             fitted = dist = self.transition(chain, states[rows])
             if total is not None:  # past a window's first step, the loss reaches T through its mean alone
-                fitted = Independent(Normal(dist.mean, dist.stddev.detach(), validate_args=False), 1, validate_args=False)
+                fitted = diagonal_gaussian(dist.mean, dist.stddev.detach())
             step = transition_loss(fitted, labels[rows], r, self.beta, i_c)
             total = step if total is None else TransitionStats(*(a + b for a, b in zip(total, step, strict=True)))
             rows = rows + 1

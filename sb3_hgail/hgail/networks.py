@@ -50,8 +50,12 @@ class GaussianHead(nn.Module):
         return mean, log_std.clamp(self.log_std_min, LOG_STD_MAX).exp()
 
     def distribution(self, inputs: th.Tensor) -> Independent:
-        # Argument validation costs more than the network itself at these sizes.
-        return Independent(Normal(*self.mean_and_std(inputs), validate_args=False), 1, validate_args=False)
+        return diagonal_gaussian(*self.mean_and_std(inputs))
+
+
+def diagonal_gaussian(mean: th.Tensor, std: th.Tensor) -> Independent:
+    """The diagonal Gaussian of T and Q; argument validation costs more than the networks themselves at these sizes."""
+    return Independent(Normal(mean, std, validate_args=False), 1, validate_args=False)
 
 
 class TaskTransitionModel(GaussianHead):
