@@ -153,9 +153,10 @@ class HierGAIL(PPO):
     :param transition_horizon: steps of T's own mean chain that each gradient step on T is unrolled over: 1 is eq. (5),
         T reads each c_hat_{t-1} from Q; above 1, T reads Q's label at the first step of each window of that many
         demonstration steps and its own mean of the step before at the others, as deterministic acting reads it, and
-        learns Q's labels through the chain (the later steps' loss reaches T through its mean only). The windows are
-        drawn at random, ``transition_batch_size // transition_horizon`` of them, or with ``None`` as many as it takes
-        to cover about as many steps as the demonstrations hold, drawn with replacement rather than each step once
+        learns Q's labels through the chain (the later steps' loss reaches T through its mean only). With
+        ``transition_batch_size=None`` the windows tile the demonstrations from a random offset, so each gradient
+        step sees every demonstration step once, as eq. (5)'s full batch does; with a batch size they are
+        ``transition_batch_size // transition_horizon`` windows drawn at random
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -627,8 +628,11 @@ class HierGAIL(PPO):
         horizon, n = self.transition_horizon, len(states)
         if horizon == 1 and batch_size is None:
             return transition_loss(self.transition(previous, states), labels, r, self.beta, i_c)
-        windows = -(-n // horizon) if batch_size is None else max(1, min(batch_size, n) // horizon)
-        rows = th.randint(n - horizon + 1, (windows,), device=self.device)
+        if batch_size is None:  # the windows tile the demonstrations from a random offset, so each step counts once
+            offset = th.randint(horizon, (), device=self.device)
+            rows = (offset + horizon * th.arange(-(-n // horizon), device=self.device)) % n
+        else:
+            rows = th.randint(n - horizon + 1, (max(1, min(batch_size, n) // horizon),), device=self.device)
         starts = th.as_tensor(self.expert.episode_starts, device=self.device)
         dist, total = None, None
         for _ in range(horizon):
@@ -638,7 +642,7 @@ class HierGAIL(PPO):
                 fitted = diagonal_gaussian(dist.mean, dist.stddev.detach())
             step = transition_loss(fitted, labels[rows], r, self.beta, i_c)
             total = step if total is None else TransitionStats(*(a + b for a, b in zip(total, step, strict=True)))
-            rows = rows + 1
+            rows = (rows + 1) % n  # past the last step comes step 0, an episode start
         return TransitionStats(*(value / horizon for value in total))
 
     # Acting: the latent is the recurrent state, carried across calls as in sb3-contrib's RecurrentPPO.
