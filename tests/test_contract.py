@@ -628,6 +628,35 @@ def test_transition_horizon_fits_t_s_std_at_a_window_s_first_step_only(toy_car_d
     assert model.transition.shift.grad.item() == pytest.approx(2.0 * 30 / 4)
 
 
+class Recording(nn.Module):
+    """A T that keeps the states it is asked about, to show which demonstration steps a gradient step covers."""
+
+    def __init__(self):
+        super().__init__()
+        self.seen = []
+
+    def forward(self, previous, states):
+        self.seen.append(states[:, 0].long())
+        return Independent(Normal(previous, th.ones_like(previous)), 1)
+
+
+def test_transition_horizon_windows_tile_the_full_batch(toy_car_demos):
+    """With the full batch, a gradient step's windows cover every demonstration step, each once but for the
+    fewer than ``transition_horizon`` steps where the last window wraps round, and from a new offset each time."""
+    model = quiet(tiny_model(demos=toy_car_demos, transition_horizon=4))
+    n = len(model.expert.observations)
+    steps, zeros = th.arange(n, dtype=th.float32)[:, None], th.zeros(n, 1)
+    firsts = set()
+    for _ in range(20):
+        model.transition = Recording()
+        model._transition_chain_loss(steps, zeros, zeros, None, marginal(1, "cpu"), 2.0)
+        seen = th.cat(model.transition.seen)
+        assert th.equal(th.unique(seen), th.arange(n))
+        assert len(seen) == 4 * -(-n // 4)
+        firsts.add(int(model.transition.seen[0][0]))  # the first window starts at the offset
+    assert firsts == {0, 1, 2, 3}, firsts
+
+
 def test_transition_horizon_longer_than_the_demonstrations_is_refused(toy_car_demos):
     model = tiny_model(demos=toy_car_demos, transition_horizon=10**6)
     with pytest.raises(ValueError, match="transition_horizon=1000000 is longer than the demonstrations"):
