@@ -584,21 +584,25 @@ class StepUp(nn.Module):
 
 @pytest.mark.parametrize("batch_size", [None, 64])
 def test_transition_horizon_unrolls_t_on_its_own_mean_and_restarts_at_episode_starts(toy_car_demos, batch_size):
-    """Above 1, step k of each window reads T's mean of step k-1 (here k, so the NLL of label 0 is (k+1)^2 / 2 plus
-    log sqrt(2 pi)), except where an episode starts, where it reads the fresh c_{-1} as at the window's first step."""
+    """Eq. (5)'s term reads c_hat_{t-1} = 0 at every step (NLL of label 0: 1/2 plus log sqrt(2 pi)); the chain term's
+    step k reads T's mean of step k-1 (here k, so (k+1)^2 / 2), except where an episode starts, where it reads the
+    fresh c_{-1} as eq. (5)'s term does."""
     model = quiet(tiny_model(demos=toy_car_demos, transition_horizon=4))
     model.transition = StepUp()
     states = model._expert_tensors()[0]
     zeros = th.zeros(len(states), 1)
     r, constant = marginal(1, "cpu"), 0.5 * math.log(2 * math.pi)
     one_episode = np.zeros(len(states), dtype=bool)
-    for starts, expected in ((one_episode, (1 + 4 + 9 + 16) / 8), (~one_episode, 0.5)):
+    for starts, expected in ((one_episode, (4 + 9 + 16) / 6), (~one_episode, 0.5)):
         model.expert = model.expert._replace(episode_starts=starts)
-        stats = model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0)
-        assert stats.nll.item() == pytest.approx(expected + constant)
-    model.transition_horizon = 1  # eq. (5): every step reads c_hat_{t-1}
+        stats, chain_nll = model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0)
+        assert stats.nll.item() == pytest.approx(0.5 + constant)
+        assert chain_nll.item() == pytest.approx(expected + constant)
+        assert stats.loss.item() == pytest.approx(stats.nll.item() + chain_nll.item())  # beta = 0
+    model.transition_horizon = 1  # eq. (5) alone
     model.expert = model.expert._replace(episode_starts=one_episode)
-    assert model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0).nll.item() == pytest.approx(0.5 + constant)
+    stats, chain_nll = model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0)
+    assert stats.nll.item() == pytest.approx(0.5 + constant) and chain_nll is None
     with pytest.raises(ValueError, match="transition_horizon"):
         tiny_model(demos=toy_car_demos, transition_horizon=0)
 
@@ -614,18 +618,19 @@ class Shifted(nn.Module):
         return Independent(Normal(previous + self.shift, self.log_std.exp().expand_as(previous)), 1)
 
 
-def test_transition_horizon_fits_t_s_std_at_a_window_s_first_step_only(toy_car_demos):
-    """From label 0 the chain's means are 2, 4, 6, 8; d NLL / d log_std at std 1 is 1 - error^2, so the first step
-    alone gives (1 - 4) / 4 averaged over the window, and the mean's gradient counts every step."""
+def test_transition_horizon_fits_t_s_std_in_eq_5_s_term_only(toy_car_demos):
+    """From label 0, eq. (5)'s term has error 2 at every step and the chain's steps 2 * (k + 1), k = 1..3;
+    d NLL / d log_std at std 1 is 1 - error^2, so eq. (5)'s term alone gives 1 - 4, and the mean's gradient
+    counts both terms."""
     model = quiet(tiny_model(demos=toy_car_demos, transition_horizon=4))
     model.transition = Shifted()
     model.expert = model.expert._replace(episode_starts=np.zeros(len(model.expert.episode_starts), dtype=bool))
     states = model._expert_tensors()[0]
     zeros = th.zeros(len(states), 1)
-    model._transition_chain_loss(states, zeros, zeros, 64, marginal(1, "cpu"), 2.0).loss.backward()
-    assert model.transition.log_std.grad.item() == pytest.approx((1 - 4) / 4)
-    # d/d shift of (k * shift)^2 / 2, k = 1..4, averaged: shift * (1 + 4 + 9 + 16) / 4
-    assert model.transition.shift.grad.item() == pytest.approx(2.0 * 30 / 4)
+    model._transition_chain_loss(states, zeros, zeros, 64, marginal(1, "cpu"), 2.0)[0].loss.backward()
+    assert model.transition.log_std.grad.item() == pytest.approx(1 - 4)
+    # d/d shift of shift^2 / 2, plus ((k + 1) * shift)^2 / 2 averaged over k = 1..3
+    assert model.transition.shift.grad.item() == pytest.approx(2.0 + 2.0 * (4 + 9 + 16) / 3)
 
 
 class Recording(nn.Module):
@@ -636,25 +641,25 @@ class Recording(nn.Module):
         self.seen = []
 
     def forward(self, previous, states):
-        self.seen.append(states[:, 0].long())
+        self.seen.append(states[..., 0].long())
         return Independent(Normal(previous, th.ones_like(previous)), 1)
 
 
 def test_transition_horizon_windows_tile_the_full_batch(toy_car_demos):
-    """With the full batch, a gradient step's windows cover every demonstration step, each once but for the
-    fewer than ``transition_horizon`` steps where the last window wraps round, and from a new offset each time."""
+    """With the full batch, eq. (5)'s term covers every demonstration step, each once but for the fewer than
+    ``transition_horizon`` steps where the last window wraps round, from a new offset at each gradient step."""
     model = quiet(tiny_model(demos=toy_car_demos, transition_horizon=4))
     n = len(model.expert.observations)
     steps, zeros = th.arange(n, dtype=th.float32)[:, None], th.zeros(n, 1)
-    firsts = set()
+    offsets = set()
     for _ in range(20):
         model.transition = Recording()
         model._transition_chain_loss(steps, zeros, zeros, None, marginal(1, "cpu"), 2.0)
-        seen = th.cat(model.transition.seen)
-        assert th.equal(th.unique(seen), th.arange(n))
-        assert len(seen) == 4 * -(-n // 4)
-        firsts.add(int(model.transition.seen[0][0]))  # the first window starts at the offset
-    assert firsts == {0, 1, 2, 3}, firsts
+        one_step = model.transition.seen[0]
+        assert th.equal(th.unique(one_step), th.arange(n))
+        assert one_step.numel() == 4 * -(-n // 4)
+        offsets.add(int(one_step[0, 0]))  # the first window starts at the offset
+    assert offsets == {0, 1, 2, 3}, offsets
 
 
 def test_transition_horizon_longer_than_the_demonstrations_is_refused(toy_car_demos):

@@ -150,13 +150,13 @@ class HierGAIL(PPO):
     :param transition_steps: gradient steps on T per iteration (phase 2)
     :param transition_batch_size: demonstration steps per gradient step on T; ``None`` uses them all (the
         benchmarked default; minibatches are faster but were less reliable across seeds in our runs)
-    :param transition_horizon: steps of T's own mean chain that each gradient step on T is unrolled over: 1 is eq. (5),
-        T reads each c_hat_{t-1} from Q; above 1, T reads Q's label at the first step of each window of that many
-        demonstration steps and its own mean of the step before at the others, as deterministic acting reads it, and
-        learns Q's labels through the chain (the later steps' loss reaches T through its mean only). With
-        ``transition_batch_size=None`` the windows tile the demonstrations from a random offset, so each gradient
-        step sees every demonstration step once, as eq. (5)'s full batch does; with a batch size they are
-        ``transition_batch_size // transition_horizon`` windows drawn at random
+    :param transition_horizon: steps of T's own mean chain that T is also fitted along: 1 is eq. (5) alone, where T
+        reads each c_hat_{t-1} from Q; above 1, T's loss adds the NLL of Q's labels along windows of that many
+        demonstration steps, each step past a window's first reading T's mean of the step before, as deterministic
+        acting reads it (this term reaches T through its mean only). With ``transition_batch_size=None`` the windows
+        tile the demonstrations from a random offset, so each gradient step sees every demonstration step once, as
+        eq. (5)'s full batch does; with a batch size they are ``transition_batch_size // transition_horizon``
+        windows drawn at random
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -606,44 +606,52 @@ class HierGAIL(PPO):
         r = marginal(self.latent_dim, self.device)
         i_c = self.information_limit
         for _ in range(self.transition_steps if steps is None else steps):
-            stats = self._transition_chain_loss(states, labels, previous, batch_size, r, i_c)
+            stats, chain_nll = self._transition_chain_loss(states, labels, previous, batch_size, r, i_c)
             self.transition.optimizer.zero_grad()
             stats.loss.backward()
             self.transition.optimizer.step()
         self.beta = update_beta(self.beta, stats.kl.item(), i_c, self.beta_lr)
         self.logger.record("train/transition_nll", stats.nll.item())
         self.logger.record("train/transition_kl", stats.kl.item())
+        if chain_nll is not None:
+            self.logger.record("train/transition_chain_nll", chain_nll.item())
         self.logger.record("train/beta", self.beta)
         self.logger.record("train/I_c", i_c)
 
-    def _transition_chain_loss(self, states, labels, previous, batch_size: int | None, r, i_c: float) -> TransitionStats:
+    def _transition_chain_loss(
+        self, states, labels, previous, batch_size: int | None, r, i_c: float
+    ) -> tuple[TransitionStats, th.Tensor | None]:
         """
-        T's Lagrangian on a batch of windows of ``transition_horizon`` demonstration steps, averaged over their steps.
-        The first step of a window reads c_hat_{t-1}; each later one T's own mean of the step before, or a fresh
-        c_{-1} where an episode starts, so that the gradient reaches T through its mean chain. The later steps' loss
-        reaches T through its mean alone (its std detached there): what deterministic acting follows is the chain of
-        means, while each draw's spread is a one-step matter. T's mean and std share their hidden layers, so the chain
-        still moves those.
+        T's Lagrangian of eq. (6)-(7) on windows of ``transition_horizon`` demonstration steps, each step reading
+        c_hat_{t-1}, and above one step the chain term, returned apart as well: the NLL of the labels along T's own
+        mean chain, where each step past a window's first reads T's mean of the step before (a fresh c_{-1} where an
+        episode starts), as deterministic acting reads it, so that its gradient runs back through the chain. That
+        term reaches T through its mean alone (its std detached): the draws of training read latents like
+        c_hat_{t-1}, and eq. (5)'s term fits the std to those.
         """
         horizon, n = self.transition_horizon, len(states)
         if horizon == 1 and batch_size is None:
-            return transition_loss(self.transition(previous, states), labels, r, self.beta, i_c)
+            return transition_loss(self.transition(previous, states), labels, r, self.beta, i_c), None
         if batch_size is None:  # the windows tile the demonstrations from a random offset, so each step counts once
             offset = th.randint(horizon, (), device=self.device)
-            rows = (offset + horizon * th.arange(-(-n // horizon), device=self.device)) % n
+            first = offset + horizon * th.arange(-(-n // horizon), device=self.device)
         else:
-            rows = th.randint(n - horizon + 1, (max(1, min(batch_size, n) // horizon),), device=self.device)
+            first = th.randint(n - horizon + 1, (max(1, min(batch_size, n) // horizon),), device=self.device)
+        # (windows, horizon) steps; past the last step comes step 0, an episode start
+        rows = (first[:, None] + th.arange(horizon, device=self.device)) % n
+        one_step = self.transition(previous[rows], states[rows])
+        stats = transition_loss(one_step, labels[rows], r, self.beta, i_c)
+        if horizon == 1:
+            return stats, None
         starts = th.as_tensor(self.expert.episode_starts, device=self.device)
-        dist, total = None, None
-        for _ in range(horizon):
-            chain = previous[rows] if dist is None else th.where(starts[rows, None], previous[rows], dist.mean)
-            fitted = dist = self.transition(chain, states[rows])
-            if total is not None:  # past a window's first step, the loss reaches T through its mean alone
-                fitted = diagonal_gaussian(dist.mean, dist.stddev.detach())
-            step = transition_loss(fitted, labels[rows], r, self.beta, i_c)
-            total = step if total is None else TransitionStats(*(a + b for a, b in zip(total, step, strict=True)))
-            rows = (rows + 1) % n  # past the last step comes step 0, an episode start
-        return TransitionStats(*(value / horizon for value in total))
+        mean, chain_nll = one_step.mean[:, 0], 0.0
+        for k in range(1, horizon):
+            step = rows[:, k]
+            dist = self.transition(th.where(starts[step, None], previous[step], mean), states[step])
+            chain_nll = chain_nll - diagonal_gaussian(dist.mean, dist.stddev.detach()).log_prob(labels[step]).mean()
+            mean = dist.mean
+        chain_nll = chain_nll / (horizon - 1)
+        return stats._replace(loss=stats.loss + chain_nll), chain_nll
 
     # Acting: the latent is the recurrent state, carried across calls as in sb3-contrib's RecurrentPPO.
 
