@@ -6,7 +6,8 @@ What D, Q and T of a trained HierGAIL model do, on its demonstrations and on epi
 Prints, as JSON: D's probability of "expert" and its accuracy on the demonstrations and on the agent's steps
 (deterministic episodes, latent carried), Q's log-likelihood of the agent's latents, T's NLL of Q's labels and
 KL(T || r) on the demonstrations against I_c, beta, T's gain (``transition_gain``) and how well its own mean chain
-follows its labels (``mean_chain_agreement``). Then the success rate as
+follows its labels (``mean_chain_agreement``), and on the toy cars the sub-task scores of the latent and of the push
+itself over those episodes (``subtasks``). Then the success rate as
 training acts (latents drawn from T, actions from the policy), and with latents drawn but the policy's mode, which
 tells a training success below the evaluation's apart by its cause: T's draws or the policy's.
 """
@@ -23,6 +24,7 @@ import torch as th
 from gymnasium import spaces
 
 from sb3_hgail.common.expert import reread_expert_data
+from sb3_hgail.common.subtasks import subtask_scores
 from sb3_hgail.hgail.losses import transition_loss
 from sb3_hgail.hgail.networks import initial_latents, marginal
 
@@ -112,6 +114,7 @@ def diagnose(model: Any, env_id: str, n_episodes: int = 10, seed: int = 30_000) 
         "beta": float(model.beta),
         "transition_gain": transition_gain(model),
         "mean_chain_agreement": mean_chain_agreement(model),
+        **({"subtasks": subtask_scores(episodes)} if not np.isnan(episodes[0]["pushing_right"]).all() else {}),
         **{
             f"success_rate_{name}": float(
                 np.mean([latent_episode(model, env_id, seed + i, **acting)["success"] for i in range(n_episodes)])

@@ -153,6 +153,10 @@ def test_subtask_scores_on_known_latents():
     scores = subtask_scores([perfect, perfect])
     assert scores["threshold_accuracy"] == 1.0 and scores["nmi"] == pytest.approx(1.0)
     assert scores["switches_per_episode"] == 2.0 and scores["latent_high_means_right"]
+    assert "action_threshold_accuracy" not in scores, "no actions, no score of the push"
+    leading = {**perfect, "action": np.array([-1, 1, 1, 1, -1, -1], dtype=float)}  # the push reverses a step early
+    assert subtask_scores([leading])["action_threshold_accuracy"] == pytest.approx(4 / 6)
+    assert subtask_scores([leading])["threshold_accuracy"] == 1.0
 
 
 def test_single_runs_write_their_own_files_and_merge_into_the_grid_results(tmp_path):
