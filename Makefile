@@ -110,6 +110,8 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.zip \
 	  --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
 	# T unrolled over its own mean chain, with the slow labels; then the mean chain's agreement with T's labels.
+	# The horizon-N runs below ran at commit 5744904, where the chain's loss replaced eq. (5)'s past each window's
+	# first step, on windows drawn at random; transition_horizon now adds the chain's term beside eq. (5)'s (below).
 	for horizon in 8 4; do \
 	  $(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-horizon-$$horizon-beta-lr-0.1 \
 	    --hyperparams "{\"label_tau\": 0.05, \"transition_horizon\": $$horizon, \"beta_lr\": 0.1}" || exit 1; \
@@ -122,6 +124,15 @@ benchmark-reliability: $(STAMP)
 	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-horizon-4-beta-lr-0.1 \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
+	# The same on windows tiling the full batch, at commit 6553436, stopped after 4 seeds (results/probes/):
+	# --tag=-300k-label-tau-0.05-horizon-4-tiled-beta-lr-0.1, with the hyperparameters of the line above.
+	# T's mean-chain term beside eq. (5)'s on every step, over tiled windows (the current transition_horizon).
+	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
+	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
+	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	  $(RELIABILITY) --task $$task --tag=-300k-weak-label-tau-0.05-chain-4-beta-lr-0.1 --hyperparams \
+	    "{\"label_tau\": 0.05, \"transition_horizon\": 4, \"beta_lr\": 0.1, \"demonstrations\": \"demos/weak/$$task\"}" || exit 1; \
+	done
 	for run in tbatch-1024-beta-lr-0.1 label-tau-0.05-horizon-8-beta-lr-0.1; do \
 	  for seed in 0 1 2 3 4 5 6 7 8 9; do \
 	    $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$run-hgail-seed$$seed.zip --env MountainToyCar-v1 \
