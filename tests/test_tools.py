@@ -159,6 +159,19 @@ def test_subtask_scores_on_known_latents():
     assert subtask_scores([leading])["threshold_accuracy"] == 1.0
 
 
+def test_push_scores_of_the_shipped_demonstrations(tmp_path):
+    """The continuous car's expert pushes with the hidden velocity on most steps; a task without the toy cars'
+    sub-task is refused by name."""
+    from sb3_hgail.push_scores import main, push_scores
+
+    score = push_scores("demos/MountainToyCarContinuous-v1")
+    assert 0.9 < score["action_threshold_accuracy"] < 1.0 and score["steps"] == 5926
+    main(["demos/MountainToyCarContinuous-v1", "--out", str(tmp_path / "scores.json")])
+    assert json.loads((tmp_path / "scores.json").read_text())["demos/MountainToyCarContinuous-v1"] == score
+    with pytest.raises(ValueError, match="Hopper-v5: its steps' infos have no 'pushing_right'"):
+        push_scores("demos/Hopper-v5")
+
+
 def test_single_runs_write_their_own_files_and_merge_into_the_grid_results(tmp_path):
     overrides = json.dumps({**TINY, "n_envs": 1})
     common = ["--task", "MountainToyCar-v1", "--timesteps", "64", "--eval-episodes", "2", "--out", str(tmp_path)]

@@ -1,0 +1,46 @@
+"""
+How well the experts' own push tells the toy cars' sub-task (the sign of the hidden velocity) in demonstrations.
+
+    python -m sb3_hgail.push_scores demos/MountainToyCarContinuous-v1 demos/weak/MountainToyCarContinuous-v1
+
+Prints, as JSON per folder, the best accuracy of a threshold on the first action dimension as a predictor of
+``pushing_right``, the score ``subtasks``' ``action_threshold_accuracy`` gives the agent's own episodes. A latent
+that follows the push, as Q's labels of (s_t, a_t) do on the position-only cars, scores about this.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from sb3_hgail.common.subtasks import best_threshold_split
+from sb3_hgail.demos import load
+
+
+def push_scores(path: str | Path) -> dict[str, float]:
+    """The push's threshold accuracy against ``pushing_right`` over the demonstrations in ``path``."""
+    trajectories = load(path)
+    if trajectories[0].infos is None or "pushing_right" not in trajectories[0].infos[0]:
+        raise ValueError(f"{path}: its steps' infos have no 'pushing_right'; expected a toy car's demonstrations")
+    actions = np.concatenate([np.asarray(t.acts, dtype=float).reshape(len(t.acts), -1)[:, 0] for t in trajectories])
+    truth = np.concatenate([[info["pushing_right"] for info in t.infos] for t in trajectories]).astype(bool)
+    return {"action_threshold_accuracy": best_threshold_split(actions, truth)[0], "steps": len(actions)}
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m sb3_hgail.push_scores", description=__doc__.split("\n\n")[0])
+    parser.add_argument("demonstrations", nargs="+", help="folders of toy-car demonstrations")
+    parser.add_argument("--out", type=Path, help="also write the JSON to this file")
+    args = parser.parse_args(argv)
+    text = json.dumps({str(path): push_scores(path) for path in args.demonstrations}, indent=2)
+    print(text)
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text + "\n")
+
+
+if __name__ == "__main__":
+    main()
