@@ -110,7 +110,7 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.zip \
 	  --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
 	# T unrolled over its own mean chain, with the slow labels; then the mean chain's agreement with T's labels.
-	# The horizon-N runs below ran at commit 5744904, where the chain's loss replaced eq. (5)'s past each window's
+	# The horizon-N runs below ran at commit b6ca9c4, where the chain's loss replaced eq. (5)'s past each window's
 	# first step, on windows drawn at random; transition_horizon now adds the chain's term beside eq. (5)'s (below).
 	for horizon in 8 4; do \
 	  $(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-horizon-$$horizon-beta-lr-0.1 \
@@ -149,6 +149,9 @@ benchmark-reliability: $(STAMP)
 	    --tag=-cost-300k || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k-tbatch-1024-beta-lr-0.1 --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	    --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
+	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
 	done
 	# Where the cost goes: the two cars' profiles side by side, as committed (results/cost/).
 	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost & \

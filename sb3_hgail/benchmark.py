@@ -185,7 +185,8 @@ def success_stability(
 # What the training log keeps of SB3's per-iteration values: D, Q, T, beta, the weights, the rewards, the critic.
 TRAINING_LOG_KEYS = (
     "train/disc_acc_expert", "train/disc_acc_gen", "train/disc_gradient_penalty", "train/posterior_log_likelihood",
-    "train/transition_nll", "train/transition_kl", "train/beta", "train/importance_weight_mean",
+    "train/transition_nll", "train/transition_chain_nll", "train/transition_kl", "train/beta",
+    "train/importance_weight_mean",
     "train/importance_weight_clipped_share", "rollout/disc_reward_mean", "rollout/mi_reward_mean", "train/value_loss",
     "train/explained_variance",
 )  # fmt: skip

@@ -20,10 +20,13 @@ from sb3_hgail.common.subtasks import best_threshold_split
 from sb3_hgail.demos import load
 
 
-def push_scores(path: str | Path) -> dict[str, float]:
-    """The push's threshold accuracy against ``pushing_right`` over the demonstrations in ``path``."""
+def push_scores(path: str | Path) -> dict[str, float | int]:
+    """
+    The push's threshold accuracy against ``pushing_right`` over the demonstrations in ``path``, and their steps.
+    The discrete car's push is its action index (0 left, 1 idle, 2 right), so a threshold puts idling on one side.
+    """
     trajectories = load(path)
-    if trajectories[0].infos is None or "pushing_right" not in trajectories[0].infos[0]:
+    if any(t.infos is None or any("pushing_right" not in info for info in t.infos) for t in trajectories):
         raise ValueError(f"{path}: its steps' infos have no 'pushing_right'; expected a toy car's demonstrations")
     actions = np.concatenate([np.asarray(t.acts, dtype=float).reshape(len(t.acts), -1)[:, 0] for t in trajectories])
     truth = np.concatenate([[info["pushing_right"] for info in t.infos] for t in trajectories]).astype(bool)

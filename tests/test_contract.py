@@ -634,32 +634,44 @@ def test_transition_horizon_fits_t_s_std_in_eq_5_s_term_only(toy_car_demos):
 
 
 class Recording(nn.Module):
-    """A T that keeps the states it is asked about, to show which demonstration steps a gradient step covers."""
+    """A T whose mean is c_{t-1} + 1, keeping the states and c_{t-1} it is asked about, to show what each of a
+    gradient step's passes reads."""
 
     def __init__(self):
         super().__init__()
         self.seen = []
 
     def forward(self, previous, states):
-        self.seen.append(states[..., 0].long())
-        return Independent(Normal(previous, th.ones_like(previous)), 1)
+        self.seen.append((states[..., 0].long(), previous[..., 0]))
+        return Independent(Normal(previous + 1, th.ones_like(previous)), 1)
 
 
-def test_transition_horizon_windows_tile_the_full_batch(toy_car_demos):
+def test_transition_horizon_windows_tile_the_full_batch_and_chain_on_t_s_means(toy_car_demos):
     """With the full batch, eq. (5)'s term covers every demonstration step, each once but for the fewer than
-    ``transition_horizon`` steps where the last window wraps round, from a new offset at each gradient step."""
+    ``transition_horizon`` steps where the last window wraps round, from a new offset at each gradient step; chain
+    pass k reads step k of each window and T's mean of pass k - 1, or at an episode start (step 0 after the wrap
+    among them) the fresh c_{-1} that eq. (5)'s term reads there."""
     model = quiet(tiny_model(demos=toy_car_demos, transition_horizon=4))
     n = len(model.expert.observations)
+    starts = th.as_tensor(model.expert.episode_starts)
+    assert starts[0] and starts.sum() > 1
     steps, zeros = th.arange(n, dtype=th.float32)[:, None], th.zeros(n, 1)
-    offsets = set()
-    for _ in range(20):
+    previous = th.where(starts, -10.0, 100.0 + th.arange(n))[:, None]  # each step's c_hat_{t-1}, told apart
+    offsets, wrapped = set(), False
+    for _ in range(60):
         model.transition = Recording()
-        model._transition_chain_loss(steps, zeros, zeros, None, marginal(1, "cpu"), 2.0)
-        one_step = model.transition.seen[0]
-        assert th.equal(th.unique(one_step), th.arange(n))
-        assert one_step.numel() == 4 * -(-n // 4)
-        offsets.add(int(one_step[0, 0]))  # the first window starts at the offset
-    assert offsets == {0, 1, 2, 3}, offsets
+        model._transition_chain_loss(steps, zeros, previous, None, marginal(1, "cpu"), 2.0)
+        (rows, read), *chain = model.transition.seen
+        assert th.equal(th.unique(rows), th.arange(n)) and rows.numel() == 4 * -(-n // 4)
+        assert th.equal(read, previous[rows, 0])
+        mean = read[:, 0] + 1
+        for k, (chain_rows, chain_read) in enumerate(chain, start=1):
+            assert th.equal(chain_rows, rows[:, k])
+            assert th.equal(chain_read, th.where(starts[rows[:, k]], -10.0, mean))
+            mean = chain_read + 1
+        wrapped |= bool((rows[:, 1:] == 0).any())  # the last window ran past the last step, on to step 0
+        offsets.add(int(rows[0, 0]))  # the first window starts at the offset
+    assert offsets == {0, 1, 2, 3} and wrapped, offsets
 
 
 def test_transition_horizon_longer_than_the_demonstrations_is_refused(toy_car_demos):

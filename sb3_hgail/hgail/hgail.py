@@ -153,10 +153,11 @@ class HierGAIL(PPO):
     :param transition_horizon: steps of T's own mean chain that T is also fitted along: 1 is eq. (5) alone, where T
         reads each c_hat_{t-1} from Q; above 1, T's loss adds the NLL of Q's labels along windows of that many
         demonstration steps, each step past a window's first reading T's mean of the step before, as deterministic
-        acting reads it (this term reaches T through its mean only). With ``transition_batch_size=None`` the windows
-        tile the demonstrations from a random offset, so each gradient step sees every demonstration step once, as
-        eq. (5)'s full batch does; with a batch size they are ``transition_batch_size // transition_horizon``
-        windows drawn at random
+        acting reads it, or at an episode start the fresh c_{-1} that eq. (5)'s term reads (this term reaches T
+        through its mean only). With ``transition_batch_size=None`` the windows tile the demonstrations from a
+        random offset, so each gradient step sees every demonstration step, once each but for fewer than
+        ``transition_horizon`` where the last window wraps round, as eq. (5)'s full batch does; with a batch size
+        they are ``transition_batch_size // transition_horizon`` windows drawn at random
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -624,15 +625,16 @@ class HierGAIL(PPO):
         """
         T's Lagrangian of eq. (6)-(7) on windows of ``transition_horizon`` demonstration steps, each step reading
         c_hat_{t-1}, and above one step the chain term, returned apart as well: the NLL of the labels along T's own
-        mean chain, where each step past a window's first reads T's mean of the step before (a fresh c_{-1} where an
-        episode starts), as deterministic acting reads it, so that its gradient runs back through the chain. That
+        mean chain, where each step past a window's first reads T's mean of the step before, as deterministic acting
+        reads it (where an episode starts, the fresh c_{-1} of eq. (5)'s term), so that its gradient runs back through
+        the chain. That
         term reaches T through its mean alone (its std detached): the draws of training read latents like
         c_hat_{t-1}, and eq. (5)'s term fits the std to those.
         """
         horizon, n = self.transition_horizon, len(states)
         if horizon == 1 and batch_size is None:
             return transition_loss(self.transition(previous, states), labels, r, self.beta, i_c), None
-        if batch_size is None:  # the windows tile the demonstrations from a random offset, so each step counts once
+        if batch_size is None:  # windows tile the demonstrations from a random offset, each step once but the wrap
             offset = th.randint(horizon, (), device=self.device)
             first = offset + horizon * th.arange(-(-n // horizon), device=self.device)
         else:
