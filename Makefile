@@ -137,7 +137,7 @@ benchmark-reliability: $(STAMP)
 	  --env MountainToyCarContinuous-v1 --episodes 100 \
 	  --out results/diagnose/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed9.json
 	$(PY) -m sb3_hgail.push_scores demos/MountainToyCarContinuous-v1 demos/weak/MountainToyCarContinuous-v1 \
-	  demos/MountainToyCar-v1 demos/weak/MountainToyCar-v1 --out results/push-scores.json
+	  demos/MountainToyCar-v1 demos/weak/MountainToyCar-v1 --out results/subtasks/push-scores.json
 	for run in tbatch-1024-beta-lr-0.1 label-tau-0.05-horizon-8-beta-lr-0.1; do \
 	  for seed in 0 1 2 3 4 5 6 7 8 9; do \
 	    $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$run-hgail-seed$$seed.zip --env MountainToyCar-v1 \
