@@ -136,11 +136,16 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     th.set_num_threads(1)
     model = HierGAIL.load(args.model, env=saved_statistics(args.model, args.env))
-    text = json.dumps(diagnose(model, args.env, args.episodes), indent=2)
+    print_json(diagnose(model, args.env, args.episodes), args.out)
+
+
+def print_json(report: dict[str, Any], out: Path | None) -> None:
+    """Print ``report`` as JSON, and write it to ``out`` too when given (its folder made if need be)."""
+    text = json.dumps(report, indent=2)
     print(text)
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text + "\n")
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text + "\n")
 
 
 if __name__ == "__main__":

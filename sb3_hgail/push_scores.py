@@ -11,13 +11,13 @@ that follows the push, as Q's labels of (s_t, a_t) do on the position-only cars,
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
 
 from sb3_hgail.common.subtasks import best_threshold_split
 from sb3_hgail.demos import load
+from sb3_hgail.diagnose import print_json
 
 
 def push_scores(path: str | Path) -> dict[str, float | int]:
@@ -38,11 +38,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("demonstrations", nargs="+", help="folders of toy-car demonstrations")
     parser.add_argument("--out", type=Path, help="also write the JSON to this file")
     args = parser.parse_args(argv)
-    text = json.dumps({str(path): push_scores(path) for path in args.demonstrations}, indent=2)
-    print(text)
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text + "\n")
+    print_json({str(path): push_scores(path) for path in args.demonstrations}, args.out)
 
 
 if __name__ == "__main__":
