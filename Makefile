@@ -133,7 +133,11 @@ benchmark-reliability: $(STAMP)
 	  $(RELIABILITY) --task $$task --tag=-300k-weak-label-tau-0.05-chain-4-beta-lr-0.1 --hyperparams \
 	    "{\"label_tau\": 0.05, \"transition_horizon\": 4, \"beta_lr\": 0.1, \"demonstrations\": \"demos/weak/$$task\"}" || exit 1; \
 	done
-	# D's gradient penalty on top of that, stopped after 4 and 6 seeds (results/probes/): the shipped-set line above with
+	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
+	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1 \
+	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1}' || exit 1; \
+	done
+	# D's gradient penalty on the 4-step chain, stopped after 4 and 6 seeds (results/probes/): its shipped-set line with
 	# --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-gp-10 and "disc_gradient_penalty": 10.0 added, and -gp-1 with 1.0.
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed9.zip \
 	  --env MountainToyCarContinuous-v1 --episodes 100 \
