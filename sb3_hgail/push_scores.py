@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_hgail.common.subtasks import best_threshold_split
+from sb3_hgail.common.subtasks import push_threshold_accuracy
 from sb3_hgail.demos import load
 from sb3_hgail.diagnose import print_json
 
@@ -28,9 +28,10 @@ def push_scores(path: str | Path) -> dict[str, float | int]:
     trajectories = load(path)
     if any(t.infos is None or any("pushing_right" not in info for info in t.infos) for t in trajectories):
         raise ValueError(f"{path}: its steps' infos have no 'pushing_right'; expected a toy car's demonstrations")
-    actions = np.concatenate([np.asarray(t.acts, dtype=float).reshape(len(t.acts), -1)[:, 0] for t in trajectories])
-    truth = np.concatenate([[info["pushing_right"] for info in t.infos] for t in trajectories]).astype(bool)
-    return {"action_threshold_accuracy": best_threshold_split(actions, truth)[0], "steps": len(actions)}
+    episodes = [
+        {"action": t.acts, "pushing_right": np.array([info["pushing_right"] for info in t.infos])} for t in trajectories
+    ]
+    return {"action_threshold_accuracy": push_threshold_accuracy(episodes), "steps": sum(len(t.acts) for t in trajectories)}
 
 
 def main(argv: list[str] | None = None) -> None:

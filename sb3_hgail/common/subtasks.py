@@ -34,9 +34,15 @@ def subtask_scores(episodes: list[dict[str, np.ndarray]]) -> dict[str, Any]:
         "true_switches_per_episode": float(np.mean([np.count_nonzero(np.diff(e["pushing_right"])) for e in episodes])),
     }
     if all("action" in e for e in episodes):
-        actions = np.concatenate([np.asarray(e["action"], dtype=float).reshape(len(e["action"]), -1)[:, 0] for e in episodes])
-        scores["action_threshold_accuracy"] = float(best_threshold_split(actions, truth)[0])
+        scores["action_threshold_accuracy"] = push_threshold_accuracy(episodes)
     return scores
+
+
+def push_threshold_accuracy(episodes: list[dict[str, np.ndarray]]) -> float:
+    """The best accuracy of a threshold on the first action dimension, the push itself, as ``pushing_right``."""
+    actions = np.concatenate([np.asarray(e["action"], dtype=float).reshape(len(e["action"]), -1)[:, 0] for e in episodes])
+    truth = np.concatenate([e["pushing_right"] for e in episodes]).astype(bool)
+    return best_threshold_split(actions, truth)[0]
 
 
 def best_threshold_split(values: np.ndarray, truth: np.ndarray) -> tuple[float, float, int]:

@@ -627,9 +627,8 @@ class HierGAIL(PPO):
         c_hat_{t-1}, and above one step the chain term, returned apart as well: the NLL of the labels along T's own
         mean chain, where each step past a window's first reads T's mean of the step before, as deterministic acting
         reads it (where an episode starts, the fresh c_{-1} of eq. (5)'s term), so that its gradient runs back through
-        the chain. That
-        term reaches T through its mean alone (its std detached): the draws of training read latents like
-        c_hat_{t-1}, and eq. (5)'s term fits the std to those.
+        the chain. That term reaches T through its mean alone (its std detached): the draws of training read latents
+        like c_hat_{t-1}, and eq. (5)'s term fits the std to those.
         """
         horizon, n = self.transition_horizon, len(states)
         if horizon == 1 and batch_size is None:
