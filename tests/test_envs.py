@@ -69,6 +69,21 @@ def test_position_only_observation_and_limits(env_id):
     assert truncated
 
 
+@pytest.mark.parametrize("env_id", ["MountainToyCar-v1", "MountainToyCarContinuous-v1"])
+def test_reset_bounds_as_gymnasium_mountain_car(env_id):
+    """reset's options low/high narrow the start range as in gymnasium's MountainCar; without them, the same draws."""
+    env = gym.make(env_id)
+    reference = gym.make(GYM_REFERENCE[env.unwrapped.continuous])
+    for seed, options in [(4, None), (5, {"low": -0.58, "high": -0.57}), (6, {"low": -0.5, "high": -0.5})]:
+        obs, _ = env.reset(seed=seed, options=options)
+        ref_obs, _ = reference.reset(seed=seed, options=options)
+        assert obs[0] == pytest.approx(ref_obs[0], abs=1e-7)
+        if options is not None:
+            assert options["low"] - 1e-7 <= obs[0] <= options["high"] + 1e-7
+    with pytest.raises(ValueError, match="Lower bound"):
+        env.reset(options={"low": -0.4, "high": -0.6})
+
+
 @pytest.mark.parametrize("env_id", TOY_CARS)
 def test_seeding_is_reproducible(env_id):
     def trajectory(seed):

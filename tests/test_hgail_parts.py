@@ -156,6 +156,7 @@ def test_initial_latents():
     assert uniform.shape == (1000, 2) and uniform.min() >= -1 and uniform.max() <= 1
     assert np.abs(initial_latents(1000, 1, "normal", rng)).max() > 1.5
     assert not initial_latents(3, 1, "normal", rng, deterministic=True).any()
+    assert initial_latents(3, 2, "zero", rng).shape == (3, 2) and not initial_latents(3, 2, "zero", rng).any()
     with pytest.raises(ValueError, match="initial_latent='beta'"):
         initial_latents(1, 1, "beta", rng)
 

@@ -153,6 +153,23 @@ def test_previous_latent_in_training_is_the_one_each_env_used(toy_car_demos):
     np.testing.assert_array_equal(buffer.observations[:, -1], latents.T.reshape(-1))
 
 
+def test_zero_initial_latent_opens_every_episode_at_zero(toy_car_demos):
+    """initial_latent="zero": each episode in training, and each demonstration episode that T learns from, starts from
+    c_-1 = 0, where deterministic acting starts."""
+    venv = DummyVecEnv([lambda n=n: Monitor(gym.make("MountainToyCar-v1", max_episode_steps=n)) for n in (5, 7)])
+    model = tiny_model(venv, toy_car_demos, n_steps=16, initial_latent="zero")
+    counting_transition(model)
+    rollouts = spy_on_rollout_data(model)
+    model.learn(32)
+    previous = np.asarray(rollouts[0]["previous_latents"]).reshape(16, 2)
+    starts = np.asarray(rollouts[0]["episode_starts"]).reshape(16, 2).astype(bool)
+    assert starts.sum() == 7 and not previous[starts].any() and (previous[~starts] >= 1).all()
+    labels = th.arange(1.0, len(model.expert.episode_starts) + 1).unsqueeze(1)
+    demo_starts = th.as_tensor(model.expert.episode_starts)
+    read = model._previous_labels(labels)
+    assert not read[demo_starts].any() and th.equal(read[~demo_starts], labels.roll(1, 0)[~demo_starts])
+
+
 def test_timeout_bootstrap_survives_the_learned_reward(toy_car_demos):
     """SB3 adds gamma * V(terminal observation) to the reward of a truncated step; the learned reward is added to it."""
     venv = DummyVecEnv([lambda: Monitor(gym.make("MountainToyCar-v1", max_episode_steps=5))])

@@ -172,6 +172,25 @@ def test_push_scores_of_the_shipped_demonstrations(tmp_path):
         push_scores("demos/Hopper-v5")
 
 
+def test_start_positions_of_the_discrete_experts(tmp_path):
+    """The weak set's expert fails from the lowest starts, the shipped one from none; a HierGAIL zip acts on the
+    position-only task; a task other than a toy car is refused by name."""
+    from sb3_hgail import HierGAIL
+    from sb3_hgail.start_positions import main, start_positions
+
+    weak = start_positions("demos/weak/experts/MountainToyCarFullState-v1-dqn.zip", "MountainToyCar-v1", points=5)
+    assert weak == {"env": "MountainToyCarFullState-v1", "success_rate": 0.8, "failed_starts": [-0.6], "starts": 5}
+    shipped = start_positions("demos/experts/MountainToyCarFullState-v1-dqn.zip", "MountainToyCar-v1", points=5)
+    assert shipped["success_rate"] == 1.0 and shipped["failed_starts"] == []
+    HierGAIL("MlpPolicy", "MountainToyCar-v1", **TINY).save(tmp_path / "untrained.zip")
+    main([str(tmp_path / "untrained.zip"), "--env", "MountainToyCar-v1", "--points", "2", "--out", str(tmp_path / "s.json")])
+    untrained = json.loads((tmp_path / "s.json").read_text())[str(tmp_path / "untrained.zip")]
+    assert untrained["env"] == "MountainToyCar-v1" and untrained["starts"] == 2
+    assert len(untrained["failed_starts"]) == round(2 * (1 - untrained["success_rate"]))
+    with pytest.raises(ValueError, match="--env 'Hopper-v5' is not a toy car"):
+        start_positions("demos/experts/MountainToyCarFullState-v1-dqn.zip", "Hopper-v5")
+
+
 def test_single_runs_write_their_own_files_and_merge_into_the_grid_results(tmp_path):
     overrides = json.dumps({**TINY, "n_envs": 1})
     common = ["--task", "MountainToyCar-v1", "--timesteps", "64", "--eval-episodes", "2", "--out", str(tmp_path)]

@@ -13,6 +13,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.envs.classic_control.utils import maybe_parse_reset_bounds
 
 OBSERVATIONS = ("position", "full")
 
@@ -22,7 +23,9 @@ class MountainToyCarEnv(gym.Env[np.ndarray, np.ndarray | int]):
     The mountain car of gymnasium, observed by position only (or, for training experts, in full).
 
     Each ``info`` carries ``is_success`` (the goal was reached on this step), ``position``,
-    ``velocity`` and ``pushing_right``: the true sub-task, the sign of the hidden velocity.
+    ``velocity`` and ``pushing_right``: the true sub-task, the sign of the hidden velocity. An episode starts at
+    rest, at a position drawn uniformly from [-0.6, -0.4]; ``reset(options={"low": x, "high": y})`` narrows that
+    range, as in gymnasium's MountainCar.
 
     :param continuous: ``Box(-1, 1, (1,))`` actions as MountainCarContinuous-v0, else ``Discrete(3)``
     :param observe: ``"position"`` (observation ``(x,)``, the compound task) or ``"full"``
@@ -77,7 +80,9 @@ class MountainToyCarEnv(gym.Env[np.ndarray, np.ndarray | int]):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        self.state = np.array([self.np_random.uniform(low=-0.6, high=-0.4), 0.0])
+        # As gymnasium's MountainCar: options={"low": x, "high": y} narrows the start position's range.
+        low, high = maybe_parse_reset_bounds(options, -0.6, -0.4)
+        self.state = np.array([self.np_random.uniform(low=low, high=high), 0.0])
         return self._obs(), self._info(False)
 
     def step(self, action: np.ndarray | int):

@@ -117,7 +117,8 @@ class HierGAIL(PPO):
         only where they came from, the path or env id given as ``demonstrations``, and a loaded model reads them
         again from there when it learns
     :param latent_dim: size of the sub-task latent c_t (the paper: 1 for the toy cars, 4 for Fetch)
-    :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper) or ``"normal"``
+    :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper), ``"normal"``,
+        or ``"zero"``, where deterministic acting starts
     :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward
     :param kl_limit: I_c of eq. (6) per latent dimension: the bound on E[KL(T || r)] (the information bottleneck)
         is ``kl_limit * latent_dim``, since the KL of a diagonal Gaussian sums over dimensions

@@ -13,7 +13,7 @@ from torch.distributions import Independent, Normal
 # fit of T to labels that flip spikes by orders of magnitude.
 LOG_STD_MIN, LOG_STD_MAX = -2.0, 2.0
 LOG_2PI = np.log(2 * np.pi)  # a NumPy float64, as np.log gives it: the log-densities keep their dtype and value
-INITIAL_LATENTS = ("uniform", "normal")
+INITIAL_LATENTS = ("uniform", "normal", "zero")
 
 
 def mlp(input_dim: int, output_dim: int, net_arch: list[int], activation_fn: type[nn.Module] = nn.Tanh) -> nn.Sequential:
@@ -174,10 +174,10 @@ def initial_latents(
     n: int, latent_dim: int, distribution: str, rng: np.random.Generator, deterministic: bool = False
 ) -> np.ndarray:
     """
-    c_{-1}, the latent before the first step of an episode: uniform on [-1, 1]^d (the paper) or N(0, I).
-    Both have mean zero, which is what deterministic acting starts from.
+    c_{-1}, the latent before the first step of an episode: uniform on [-1, 1]^d (the paper), N(0, I), or zero.
+    All have mean zero, which is what deterministic acting starts from.
     """
-    if deterministic:
+    if deterministic or distribution == "zero":
         return np.zeros((n, latent_dim), dtype=np.float32)
     if distribution == "uniform":
         return rng.uniform(-1.0, 1.0, size=(n, latent_dim)).astype(np.float32)

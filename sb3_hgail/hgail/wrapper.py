@@ -53,7 +53,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
 
     :param venv: the vectorized env (``VecNormalize`` goes inside this wrapper, so the latent is never normalised)
     :param latent_dim: size of the sub-task latent
-    :param initial_latent: distribution of c_{-1}, ``"uniform"`` on [-1, 1]^d or ``"normal"``
+    :param initial_latent: distribution of c_{-1}, ``"uniform"`` on [-1, 1]^d, ``"normal"`` or ``"zero"``
     :param deterministic: take T's mean instead of sampling
     :param carry_mean: feed T its own mean of the step before as c_{t-1}, instead of the latent drawn there, so that
         the noise of the draws does not add up from step to step; HierGAIL sets it from its ``previous_latent``
