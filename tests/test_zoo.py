@@ -106,10 +106,13 @@ def test_config_has_every_task_in_rl_zoo_format():
 
 
 def test_toy_car_entries_keep_the_measured_values():
+    # The continuous car's own measured value: its dual step (10 seeds per demonstration set at 300k).
+    own = {"MountainToyCar-v1": {}, "MountainToyCarContinuous-v1": {"beta_lr": 0.1}}
     for task in TOY_CARS:
         entry = config_entries()[task]
-        assert {key: entry[key] for key in MEASURED_TOY_CAR} == MEASURED_TOY_CAR
-        added = {key: value for key, value in entry.items() if key not in MEASURED_TOY_CAR}
+        measured = {**MEASURED_TOY_CAR, **own[task]}
+        assert {key: entry.get(key) for key in measured} == measured
+        added = {key: value for key, value in entry.items() if key not in measured}
         assert set(added) == {"normalize", "env_wrapper", "demonstrations", "callback"}
         assert added["normalize"] is False and added["env_wrapper"] is None and added["demonstrations"] is None
 

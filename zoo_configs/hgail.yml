@@ -45,6 +45,10 @@ MountainToyCarContinuous-v1:
   latent_dim: 1
   mi_coef: 0.1
   kl_limit: 2.0
+  # alpha_beta ten times the constructor's: here the bottleneck binds, and at 0.01 beta integrates a long excess of KL
+  # and overshoots; on 10 seeds at 300k per demonstration set, 20 of 20 end at success 1.00 against 17 of 20
+  # (docs/benchmarks.md, "A faster dual step").
+  beta_lr: 0.1
   transition_steps: 5
   pretrain_epochs: 50
   pretrain_kl_coef: 0.1
