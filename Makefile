@@ -48,17 +48,21 @@ clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache .ruff_cache build dist
 
 # The committed results in results/ were made by these commands (about 1.5 hours on 2 cores; see docs/benchmarks.md).
+# The continuous car's zoo entry took beta_lr 0.1 after most of its runs: those pin the 0.01 they ran at, which is
+# the constructor's default and the discrete car's (no-bottleneck needs no pin: there beta stays 0).
 benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost \
+	  --hyperparams '{"beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo --workers 1
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch \
+	  --hyperparams '{"pretrain_epochs": 0, "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 5e5 --tag=-500k
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k --hyperparams '{"beta_lr": 0.01}'
 	$(MAKE) benchmark-reliability
 	$(MAKE) benchmark-fetch
 	$(MAKE) benchmark-mujoco
@@ -69,22 +73,23 @@ benchmark: $(STAMP)
 # nothing else running (docs/benchmarks.md, "Reliability").
 RELIABILITY := $(PY) -m sb3_hgail.benchmark --seeds 10 --timesteps 3e5 --workers 1 --method hgail
 benchmark-reliability: $(STAMP)
-	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k --hyperparams '{"beta_lr": 0.01}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{"beta_lr": 0.1}'
-	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak \
+	  --hyperparams '{"beta_lr": 0.01, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-beta-lr-0.1 \
 	  --hyperparams '{"beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{"transition_std_floor": 0.05, "kl_limit": 3.0}'
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
-	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{"previous_latent": "mean"}' || exit 1; \
+	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{"previous_latent": "mean", "beta_lr": 0.01}' || exit 1; \
 	done
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-beta-lr-0.1 \
 	  --hyperparams '{"label_tau": 0.05, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
+	  --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05, "beta_lr": 0.01}'
 	for seed in 5 7; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.zip \
 	    --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.json || exit 1; \
@@ -98,7 +103,7 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
 	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCarContinuous-v1 --tag=-300k-tbatch-1024.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
+	  --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.01}'
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-tbatch-1024-beta-lr-0.1 \
 	    --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' && \
@@ -139,6 +144,12 @@ benchmark-reliability: $(STAMP)
 	done
 	# D's gradient penalty on the 4-step chain, stopped after 4 and 6 seeds (results/probes/): its shipped-set line with
 	# --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-gp-10 and "disc_gradient_penalty": 10.0 added, and -gp-1 with 1.0.
+	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
+	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
+	  demos/experts/MountainToyCarFullState-v1-dqn.zip \
+	  $(foreach run,label-tau-0.05-chain-4-beta-lr-0.1 tbatch-1024-beta-lr-0.1,$(foreach seed,0 1 2 3 4 5 6 7 8 9,\
+	    results/models/MountainToyCar-v1-300k-weak-$(run)-hgail-seed$(seed).zip)) \
+	  --out results/starts/MountainToyCar-v1-weak.json
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed9.zip \
 	  --env MountainToyCarContinuous-v1 --episodes 100 \
 	  --out results/diagnose/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed9.json
@@ -152,7 +163,7 @@ benchmark-reliability: $(STAMP)
 	done
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	    --tag=-cost-300k || exit 1; \
+	    --tag=-cost-300k --hyperparams '{"beta_lr": 0.01}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k-tbatch-1024-beta-lr-0.1 --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
