@@ -144,6 +144,20 @@ benchmark-reliability: $(STAMP)
 	done
 	# D's gradient penalty on the 4-step chain, stopped after 4 and 6 seeds (results/probes/): its shipped-set line with
 	# --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-gp-10 and "disc_gradient_penalty": 10.0 added, and -gp-1 with 1.0.
+	# Three design choices against beta_lr 0.1 alone on the continuous car: I_c = 3 and the CVAE's KL weight at 1, stopped
+	# after 7 and 6 seeds and merged (benchmark merge), and c_{-1} = 0 on both sets. Probes, in results/probes/: c_{-1} = 0
+	# on the discrete car (benchmark run --seed 5 and 7 --tag=-300k-label-tau-0.05-zero-start, with "label_tau": 0.05
+	# and "initial_latent": "zero"), and --tag=-300k-label-tau-0.05-mean-envs-1 with "mean_latent_envs": 1 (seed 5).
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 7 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-beta-lr-0.1-kl-3 --hyperparams '{"beta_lr": 0.1, "kl_limit": 3.0}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-beta-lr-0.1-pretrain-kl-1 --hyperparams '{"beta_lr": 0.1, "pretrain_kl_coef": 1.0}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1-zero-start \
+	  --hyperparams '{"beta_lr": 0.1, "initial_latent": "zero"}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-beta-lr-0.1-zero-start \
+	  --hyperparams '{"beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  demos/experts/MountainToyCarFullState-v1-dqn.zip \
