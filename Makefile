@@ -149,7 +149,7 @@ benchmark-reliability: $(STAMP)
 	# on the discrete car (benchmark run --seed 5 and 7 --tag=-300k-label-tau-0.05-zero-start, with "label_tau": 0.05
 	# and "initial_latent": "zero"), --tag=-300k-label-tau-0.05-mean-envs-1 with "mean_latent_envs": 1 (seed 5), and
 	# the discrete car's 4-step chain line with --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-zero-start and
-	# "initial_latent": "zero" added (stopped after 2 seeds).
+	# "initial_latent": "zero" added (stopped after 3 seeds).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 7 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-beta-lr-0.1-kl-3 --hyperparams '{"beta_lr": 0.1, "kl_limit": 3.0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
@@ -188,7 +188,7 @@ benchmark-reliability: $(STAMP)
 	done
 	# Where the cost goes: the two cars' profiles side by side, as committed (results/cost/).
 	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost & \
-	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost; \
+	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost --hyperparams '{"beta_lr": 0.01}'; \
 	status=$$?; wait $$! && exit $$status
 
 # FetchPickAndPlace, one (method, seed) run at a time, each with its own results file in results/runs/. HierGAIL and

@@ -5,10 +5,10 @@ Which start positions of a toy car a model reaches the goal from, acting determi
         results/models/MountainToyCar-v1-300k-weak-hgail-seed0.zip
 
 The toy cars start at rest, at a position drawn uniformly from [-0.6, -0.4]. Each model runs one deterministic
-episode from each of ``--points`` evenly spaced starts over that range: an expert zip (``demos.experts.load_expert``)
-on the task's full-state twin, a HierGAIL zip on the task itself. Prints, as JSON per model, the share of starts it
-succeeds from and the starts it fails from. Demonstrations keep only an expert's successful episodes, so the starts
-its expert fails from are starts no demonstration shows the way from.
+episode from each of ``--points`` evenly spaced starts over that range: a HierGAIL zip on the task itself, any other
+SB3 zip as an expert (``demos.experts.load_expert``) on the task's full-state twin. Prints, as JSON per model, the
+share of starts it succeeds from and the starts it fails from. Demonstrations keep only an expert's successful
+episodes, so the starts its expert fails from are starts no demonstration shows the way from.
 """
 
 from __future__ import annotations
@@ -50,10 +50,10 @@ def start_positions(path: str | Path, env_id: str, points: int = 41) -> dict[str
 
     if env_id not in FULL_STATE_TWINS:
         raise ValueError(f"--env {env_id!r} is not a toy car; expected one of {sorted(FULL_STATE_TWINS)}")
-    if Path(path).with_suffix(".json").is_file():  # an expert's provenance file: an SB3 model on the full state
-        model, acting_env = on_raw_observations(load_expert(path)[0]), FULL_STATE_TWINS[env_id]
-    else:
+    try:
         model, acting_env = HierGAIL.load(path, device="cpu"), env_id
+    except ValueError:  # another algorithm's zip: an expert, on the full state
+        model, acting_env = on_raw_observations(load_expert(path)[0]), FULL_STATE_TWINS[env_id]
     starts = np.linspace(LOW, HIGH, points)
     reached = successes_by_start(model, acting_env, starts)
     return {

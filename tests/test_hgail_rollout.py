@@ -189,8 +189,9 @@ def test_mean_latent_envs_act_on_t_s_mean_chain_and_the_others_draw(toy_car_demo
     np.testing.assert_array_equal(previous[1:, 0][carried], latents[:-1, 0][carried], err_msg="its own mean carried on")
     assert (np.abs(latents[:, 1] - means[:, 1]) > 1e-3).all(), "env 1 draws"
     assert np.abs(previous[starts[:, 1], 1]).min() > 0, "from a fresh uniform c_-1"
+    too_many = tiny_model(venv, toy_car_demos, mean_latent_envs=3)  # built, and loadable on fewer envs, but not trained
     with pytest.raises(ValueError, match="mean_latent_envs=3 is more than the env's 2 envs"):
-        tiny_model(venv, toy_car_demos, mean_latent_envs=3)
+        too_many.learn(16)
 
 
 def test_timeout_bootstrap_survives_the_learned_reward(toy_car_demos):

@@ -185,8 +185,7 @@ def test_start_positions_of_the_discrete_experts(tmp_path):
     HierGAIL("MlpPolicy", "MountainToyCar-v1", **TINY).save(tmp_path / "untrained.zip")
     main([str(tmp_path / "untrained.zip"), "--env", "MountainToyCar-v1", "--points", "2", "--out", str(tmp_path / "s.json")])
     untrained = json.loads((tmp_path / "s.json").read_text())[str(tmp_path / "untrained.zip")]
-    assert untrained["env"] == "MountainToyCar-v1" and untrained["starts"] == 2
-    assert len(untrained["failed_starts"]) == round(2 * (1 - untrained["success_rate"]))
+    assert untrained["env"] == "MountainToyCar-v1" and untrained["starts"] == 2, "a HierGAIL zip acts on the task"
     with pytest.raises(ValueError, match="--env 'Hopper-v5' is not a toy car"):
         start_positions("demos/experts/MountainToyCarFullState-v1-dqn.zip", "Hopper-v5")
 

@@ -180,7 +180,8 @@ class HierGAIL(PPO):
         below 1, T's labels follow Q's updates slowly, as a SAC target network follows its critic
     :param mean_latent_envs: how many of the training envs (the first ones) take T's mean chain from c_{-1} = 0 as
         their latent, as deterministic acting does, instead of drawing it; 0 draws in all (the paper). Their actions
-        are still drawn from the policy, so that PPO also learns to act on the latent that evaluation gives it
+        are still drawn from the policy, so that PPO also learns to act on the latent that evaluation gives it. Their
+        log T is the density at T's mean, its highest, so the importance weights of eq. (3) rate their steps lower
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
     """
 
@@ -332,8 +333,6 @@ class HierGAIL(PPO):
         env.transition = self.transition
         env.normalizer = self.state_normalizer
         env.carry_mean = self.previous_latent == "mean"
-        if self.mean_latent_envs > env.num_envs:
-            raise ValueError(f"mean_latent_envs={self.mean_latent_envs} is more than the env's {env.num_envs} envs")
         env.mean_envs = np.arange(env.num_envs) < self.mean_latent_envs
 
     def set_random_seed(self, seed: int | None = None) -> None:
@@ -351,6 +350,8 @@ class HierGAIL(PPO):
         total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
         if self.expert is None:  # loaded from a zip saved without them
             self.expert = reread_expert_data(self.demonstrations_source, self.state_space, self.action_space)
+        if self.mean_latent_envs > self.env.num_envs:
+            raise ValueError(f"mean_latent_envs={self.mean_latent_envs} is more than the env's {self.env.num_envs} envs")
         if self.transition_horizon > len(self.expert.observations):
             raise ValueError(
                 f"transition_horizon={self.transition_horizon} is longer than the demonstrations "
