@@ -163,6 +163,9 @@ benchmark-reliability: $(STAMP)
 	# c_{-1} = 0 with the slow labels and the 8-step chain: the continuous car's setting, on both sets.
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
