@@ -228,7 +228,9 @@ def test_the_committed_grid_runs_merge_into_the_committed_table(task, tmp_path):
     benchmark_main(["merge", "--task", task, "--out", str(tmp_path)])
     merged = json.loads((tmp_path / f"{task}.json").read_text())
     assert merged["summary"] == committed["summary"]
-    assert [{k: v for k, v in r.items() if k != "versions"} for r in merged["runs"]] == committed["runs"]
+    # A grid written since the runs carried their own versions keeps them per run; older files keep one for all.
+    without_versions = lambda runs: [{k: v for k, v in r.items() if k != "versions"} for r in runs]  # noqa: E731
+    assert without_versions(merged["runs"]) == without_versions(committed["runs"])
     merged["file"] = committed["file"] = f"{task}.json"
     assert rows([merged]) == rows([committed])
 
