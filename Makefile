@@ -63,6 +63,9 @@ benchmark: $(STAMP)
 	  --hyperparams '{"pretrain_epochs": 0, "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 5e5 --tag=-500k
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k --hyperparams '{"beta_lr": 0.01}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail --workers 2 \
+	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	$(MAKE) benchmark-reliability
 	$(MAKE) benchmark-fetch
 	$(MAKE) benchmark-mujoco
