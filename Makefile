@@ -150,7 +150,7 @@ benchmark-reliability: $(STAMP)
 	# Three design choices against beta_lr 0.1 alone on the continuous car: I_c = 3 and the CVAE's KL weight at 1, stopped
 	# after 7 and 6 seeds and merged (benchmark merge), and c_{-1} = 0 on both sets. Probes, in results/probes/: c_{-1} = 0
 	# on the discrete car (benchmark run --seed 5 and 7 --tag=-300k-label-tau-0.05-zero-start, with "label_tau": 0.05
-	# and "initial_latent": "zero"), --tag=-300k-label-tau-0.05-mean-envs-1 with "mean_latent_envs": 1 (seed 5), and
+	# and "initial_latent": "zero"), --tag=-300k-label-tau-0.05-mean-envs-1 with "mean_latent_envs": 1 (seed 5, at commit 637c4ed), and
 	# the discrete car's 4-step chain line with --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-zero-start and
 	# "initial_latent": "zero" added (stopped after 3 seeds).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 7 --timesteps 3e5 --workers 1 --method hgail \

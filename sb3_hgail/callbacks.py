@@ -64,7 +64,6 @@ DEFAULT_HPARAMS = (
     "pretrain_transition_batch_size",
     "pretrain_kl_coef",
     "label_tau",
-    "mean_latent_envs",
     "critic_warmup_steps",
     "policy_kwargs",
     "seed",

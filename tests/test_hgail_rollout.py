@@ -170,30 +170,6 @@ def test_zero_initial_latent_opens_every_episode_at_zero(toy_car_demos):
     assert not read[demo_starts].any() and th.equal(read[~demo_starts], labels.roll(1, 0)[~demo_starts])
 
 
-def test_mean_latent_envs_act_on_t_s_mean_chain_and_the_others_draw(toy_car_demos):
-    """mean_latent_envs=1: the first env's latent is T's mean chain from c_-1 = 0, as deterministic acting has it;
-    the second env draws, from a fresh c_-1 at each episode start."""
-    venv = DummyVecEnv([lambda n=n: Monitor(gym.make("MountainToyCar-v1", max_episode_steps=n)) for n in (5, 7)])
-    model = tiny_model(venv, toy_car_demos, n_steps=16, mean_latent_envs=1)
-    rollouts, rollout_data, acting = spy_on_rollout_data(model), model._rollout_data, []
-    model._rollout_data = lambda buffer: acting.append(copy.deepcopy(model.transition)) or rollout_data(buffer)
-    model.learn(16)  # T is updated after the rollout: score it with the T that acted
-    rollout = {k: np.asarray(v).reshape(16, 2, -1) for k, v in rollouts[0].items() if k != "weights"}
-    previous, latents = rollout["previous_latents"], rollout["latents"]
-    starts = rollout["episode_starts"][..., 0].astype(bool)
-    means = acting[0].draw_latents(previous.reshape(32, -1), rollout["states"].reshape(32, -1), True, None)[2]
-    means = means.reshape(16, 2, -1)
-    np.testing.assert_allclose(latents[:, 0], means[:, 0], atol=1e-6, err_msg="env 0 acts on T's mean")
-    assert not previous[starts[:, 0], 0].any() and starts[:, 0].sum() == 4, "from c_-1 = 0 at each episode start"
-    carried = ~starts[1:, 0]
-    np.testing.assert_array_equal(previous[1:, 0][carried], latents[:-1, 0][carried], err_msg="its own mean carried on")
-    assert (np.abs(latents[:, 1] - means[:, 1]) > 1e-3).all(), "env 1 draws"
-    assert np.abs(previous[starts[:, 1], 1]).min() > 0, "from a fresh uniform c_-1"
-    too_many = tiny_model(venv, toy_car_demos, mean_latent_envs=3)  # built, and loadable on fewer envs, but not trained
-    with pytest.raises(ValueError, match="mean_latent_envs=3 is more than the env's 2 envs"):
-        too_many.learn(16)
-
-
 def test_timeout_bootstrap_survives_the_learned_reward(toy_car_demos):
     """SB3 adds gamma * V(terminal observation) to the reward of a truncated step; the learned reward is added to it."""
     venv = DummyVecEnv([lambda: Monitor(gym.make("MountainToyCar-v1", max_episode_steps=5))])

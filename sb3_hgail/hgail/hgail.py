@@ -87,7 +87,6 @@ HYPERPARAMETER_RANGES = {
     "pretrain_transition_batch_size": BATCH_SIZE,
     "pretrain_kl_coef": NON_NEGATIVE,
     "critic_warmup_steps": COUNT,
-    "mean_latent_envs": COUNT,
     "label_tau": Range(0, open_low=True, high=1),
 }
 
@@ -178,10 +177,6 @@ class HierGAIL(PPO):
         extractor with weights, shared with the critic, would train with it)
     :param label_tau: the Polyak step of the copy of Q that labels the demonstrations for T (1: Q itself, the paper);
         below 1, T's labels follow Q's updates slowly, as a SAC target network follows its critic
-    :param mean_latent_envs: how many of the training envs (the first ones) take T's mean chain from c_{-1} = 0 as
-        their latent, as deterministic acting does, instead of drawing it; 0 draws in all (the paper). Their actions
-        are still drawn from the policy, so that PPO also learns to act on the latent that evaluation gives it. Their
-        log T is the density at T's mean, its highest, so the importance weights of eq. (3) rate their steps lower
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
     """
 
@@ -227,7 +222,6 @@ class HierGAIL(PPO):
         normalize_states: bool = False,
         critic_warmup_steps: int = 0,
         label_tau: float = 1.0,
-        mean_latent_envs: int = 0,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
@@ -275,7 +269,6 @@ class HierGAIL(PPO):
         self.normalize_states = normalize_states
         self.critic_warmup_steps = critic_warmup_steps
         self.label_tau = label_tau
-        self.mean_latent_envs = mean_latent_envs
         self.pretrained = False
         self.save_demonstrations = bool(save_demonstrations)
         self.demonstrations_source = demonstrations_source(demonstrations, env_id)
@@ -333,7 +326,6 @@ class HierGAIL(PPO):
         env.transition = self.transition
         env.normalizer = self.state_normalizer
         env.carry_mean = self.previous_latent == "mean"
-        env.mean_envs = np.arange(env.num_envs) < self.mean_latent_envs
 
     def set_random_seed(self, seed: int | None = None) -> None:
         super().set_random_seed(seed)
@@ -350,8 +342,6 @@ class HierGAIL(PPO):
         total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
         if self.expert is None:  # loaded from a zip saved without them
             self.expert = reread_expert_data(self.demonstrations_source, self.state_space, self.action_space)
-        if self.mean_latent_envs > self.env.num_envs:
-            raise ValueError(f"mean_latent_envs={self.mean_latent_envs} is more than the env's {self.env.num_envs} envs")
         if self.transition_horizon > len(self.expert.observations):
             raise ValueError(
                 f"transition_horizon={self.transition_horizon} is longer than the demonstrations "

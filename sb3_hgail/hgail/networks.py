@@ -81,16 +81,9 @@ class TaskTransitionModel(GaussianHead):
         return self.draw_latents(previous_latents, observations, deterministic, rng)[0]
 
     def draw_latents(
-        self,
-        previous_latents: np.ndarray,
-        observations: np.ndarray,
-        deterministic: bool | np.ndarray,
-        rng: np.random.Generator,
+        self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """
-        As :meth:`next_latents`, with log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now, and T's means.
-        ``deterministic`` may be a flag per row: those rows take T's mean, the others a draw.
-        """
+        """As :meth:`next_latents`, with log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now, and T's means."""
         # Called once per env step on a handful of rows, where torch's per-call overhead is most of the cost:
         # the same layers in numpy, on a copy of the weights taken whenever they have changed.
         x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
@@ -99,12 +92,7 @@ class TaskTransitionModel(GaussianHead):
         d = self.latent_dim
         # np.minimum(np.maximum()) is np.clip without its per-call overhead, the same values.
         mean, log_std = x[:, :d], np.minimum(np.maximum(x[:, d:], self.log_std_min), LOG_STD_MAX)
-        at_mean = np.broadcast_to(np.asarray(deterministic, dtype=bool), len(mean))
-        if at_mean.all():
-            noise = np.zeros_like(mean)
-        else:
-            noise = rng.standard_normal(mean.shape).astype(np.float32)
-            noise[at_mean] = 0.0
+        noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
         # The Gaussian's log-density at mean + std * noise.
         log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * d * LOG_2PI
         return mean + np.exp(log_std) * noise, log_probs.astype(np.float32), mean

@@ -58,9 +58,6 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     :param carry_mean: feed T its own mean of the step before as c_{t-1}, instead of the latent drawn there, so that
         the noise of the draws does not add up from step to step; HierGAIL sets it from its ``previous_latent``
 
-    ``mean_envs``, a flag per env (HierGAIL sets it from its ``mean_latent_envs``), makes those envs act on T's mean
-    chain from c_{-1} = 0, as deterministic acting does, while the others draw.
-
     With ``normalizer`` set (a :class:`~sb3_hgail.common.normalize.StateNormalizer`), the states are standardised
     before T and the policy see them.
     """
@@ -85,26 +82,19 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
         self.previous_latents = np.zeros_like(self.latents)
         self.carried = np.zeros_like(self.latents)  # the c_{t-1} that T reads at the next step
         self.latent_log_probs = np.zeros(self.num_envs, dtype=np.float32)
-        self.mean_envs = np.zeros(self.num_envs, dtype=bool)
 
     def seed(self, seed: int | None = None):
         self.rng = np.random.default_rng(seed)
         return self.venv.seed(seed)
 
-    def _initial(self, envs: np.ndarray) -> np.ndarray:
-        """A fresh c_{-1} for each of ``envs`` (indices): drawn, or 0 in the envs on T's mean chain."""
-        latents = initial_latents(len(envs), self.latent_dim, self.initial_latent, self.rng, self.deterministic)
-        latents[self.mean_envs[envs]] = 0.0
-        return latents
+    def _initial(self, n: int) -> np.ndarray:
+        return initial_latents(n, self.latent_dim, self.initial_latent, self.rng, self.deterministic)
 
-    def _draw(
-        self, previous_latents: np.ndarray, observations: np.ndarray, envs: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """c_t ~ T(. | c_{t-1}, s_t) in ``envs``, its log T, and what T reads as c_{t-1} next (c_t, or T's mean)."""
+    def _draw(self, previous_latents: np.ndarray, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """c_t ~ T(. | c_{t-1}, s_t), its log T, and what T reads as c_{t-1} at the next step (c_t, or T's mean)."""
         if self.transition is None:
             raise RuntimeError("TaskTransitionVecEnv has no task transition model yet; HierGAIL attaches it")
-        at_mean = self.deterministic | self.mean_envs[envs]
-        latents, log_probs, means = self.transition.draw_latents(previous_latents, observations, at_mean, self.rng)
+        latents, log_probs, means = self.transition.draw_latents(previous_latents, observations, self.deterministic, self.rng)
         return latents, log_probs, means if self.carry_mean else latents
 
     def _states(self, observations: np.ndarray) -> np.ndarray:
@@ -112,9 +102,8 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
 
     def reset(self) -> VecEnvObs:
         observations = self._states(self.venv.reset())
-        envs = np.arange(self.num_envs)
-        self.previous_latents = self._initial(envs)
-        self.latents, self.latent_log_probs, self.carried = self._draw(self.previous_latents, observations, envs)
+        self.previous_latents = self._initial(self.num_envs)
+        self.latents, self.latent_log_probs, self.carried = self._draw(self.previous_latents, observations)
         return np.concatenate([observations, self.latents], axis=1)
 
     def step_wait(self) -> VecEnvStepReturn:
@@ -129,9 +118,9 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
             if terminal is not None:
                 terminal = self._states(terminal)
                 # SB3 bootstraps timeouts from the value of the terminal observation, which needs its latent.
-                terminal_latent = self._draw(previous[i : i + 1], terminal[None], np.array([i]))[0][0]
+                terminal_latent = self._draw(previous[i : i + 1], terminal[None])[0][0]
                 infos[i]["terminal_observation"] = np.concatenate([terminal, terminal_latent])
-            previous[i] = self._initial(np.array([i]))[0]
+            previous[i] = self._initial(1)[0]
         self.previous_latents = previous
-        self.latents, self.latent_log_probs, self.carried = self._draw(previous, observations, np.arange(self.num_envs))
+        self.latents, self.latent_log_probs, self.carried = self._draw(previous, observations)
         return np.concatenate([observations, self.latents], axis=1), np.zeros_like(rewards), dones, infos
