@@ -75,6 +75,10 @@ benchmark: $(STAMP)
 # D, Q and T of the discrete car's dipping seeds, then HierGAIL's cost over PPO's at 300k, side by side with
 # nothing else running (docs/benchmarks.md, "Reliability").
 RELIABILITY := $(PY) -m sb3_hgail.benchmark --seeds 10 --timesteps 3e5 --workers 1 --method hgail
+# The lean schedule: T 2 steps a rollout on 1024 demonstration steps, Q 2 epochs and D 1 on minibatches of 512, the CVAE
+# 20 epochs and T 300 steps after it (LEAN_Q1: Q 1 epoch).
+LEAN := "transition_steps": 2, "transition_batch_size": 1024, "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20, "pretrain_transition_steps": 300
+LEAN_Q1 := "transition_steps": 2, "transition_batch_size": 1024, "posterior_epochs": 1, "aux_batch_size": 512, "pretrain_epochs": 20, "pretrain_transition_steps": 300
 benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k --hyperparams '{"beta_lr": 0.01}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{"beta_lr": 0.1}'
@@ -171,6 +175,21 @@ benchmark-reliability: $(STAMP)
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	# The setting on lean D, Q and T schedules (docs/benchmarks.md, "Cheaper updates"). -lean: Q one epoch, the weaker set
+	# stopped after 6 seeds and merged; a probe with the CVAE's 50 epochs kept (-lean-cvae-50, stopped after 2 seeds,
+	# results/probes/). -lean-q2: Q's two epochs; on the discrete car's chain-4 setting, stopped after 3 seeds and merged.
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1)}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-q2 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN)}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-q2 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-q2 \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN)}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  demos/experts/MountainToyCarFullState-v1-dqn.zip \
