@@ -177,17 +177,17 @@ benchmark-reliability: $(STAMP)
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# The setting on lean D, Q and T schedules (docs/benchmarks.md, "Cheaper updates"). -lean: Q one epoch, the weaker set
 	# stopped after 6 seeds and merged; a probe with the CVAE's 50 epochs kept (-lean-cvae-50, stopped after 2 seeds,
-	# results/probes/). -lean-q2: Q's two epochs; on the discrete car's chain-4 setting, stopped after 3 seeds and merged.
+	# results/probes/). -lean-q2: Q's two epochs; on the discrete car's chain-4 setting, stopped after 4 seeds and merged.
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1)}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 7 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-q2 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-q2 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-q2 \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN)}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
