@@ -75,10 +75,12 @@ benchmark: $(STAMP)
 # D, Q and T of the discrete car's dipping seeds, then HierGAIL's cost over PPO's at 300k, side by side with
 # nothing else running (docs/benchmarks.md, "Reliability").
 RELIABILITY := $(PY) -m sb3_hgail.benchmark --seeds 10 --timesteps 3e5 --workers 1 --method hgail
-# The lean schedule: T 2 steps a rollout on 1024 demonstration steps, Q 2 epochs and D 1 on minibatches of 512, the CVAE
-# 20 epochs and T 300 steps after it (LEAN_Q1: Q 1 epoch).
+COST_PAIR := $(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2
+# The lean schedules: T 2 steps a rollout on 1024 demonstration steps and 300 after the CVAE (LEAN_T); with them, Q 2
+# epochs and D 1 on minibatches of 512 and the CVAE 20 epochs (LEAN; LEAN_Q1: Q 1 epoch).
 LEAN := "transition_steps": 2, "transition_batch_size": 1024, "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20, "pretrain_transition_steps": 300
 LEAN_Q1 := "transition_steps": 2, "transition_batch_size": 1024, "posterior_epochs": 1, "aux_batch_size": 512, "pretrain_epochs": 20, "pretrain_transition_steps": 300
+LEAN_T := "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 300
 benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k --hyperparams '{"beta_lr": 0.01}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{"beta_lr": 0.1}'
@@ -175,9 +177,10 @@ benchmark-reliability: $(STAMP)
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
-	# The setting on lean D, Q and T schedules (docs/benchmarks.md, "Cheaper updates"). -lean: Q one epoch, the weaker set
-	# stopped after 6 seeds and merged; a probe with the CVAE's 50 epochs kept (-lean-cvae-50, stopped after 2 seeds,
-	# results/probes/). -lean-q2: Q's two epochs; on the discrete car's chain-4 setting, stopped after 4 seeds and merged.
+	# The setting on lean schedules (docs/benchmarks.md, "Cheaper updates"). -lean: Q one epoch, the weaker set stopped
+	# after 7 seeds and merged; -lean-q2: Q's two epochs, on the discrete car's chain-4 setting stopped after 4 seeds and
+	# merged; -lean-dq: LEAN without LEAN_T's keys, stopped after 5 seeds and merged. Probes with the CVAE's 50 epochs kept,
+	# in results/probes/: -lean-cvae-50 (LEAN_Q1 without "pretrain_epochs", 2 seeds), -lean-q2-cvae-50 (LEAN without it, 4).
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 7 --timesteps 3e5 --workers 1 --method hgail \
@@ -190,6 +193,36 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-q2 \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN)}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-dq --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
+	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
+	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
+	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json
+	# Their cost, side by side with nothing else running, pair after pair (the -repeat-N tags measure again).
+	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-repeat-2 \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	for tag in lean-q2 lean-q2-repeat-2 lean-q2-repeat-3 lean-q2-repeat-4; do \
+	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \
+	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN)}' || exit 1; \
+	done
+	for tag in lean-t lean-t-repeat-2; do \
+	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \
+	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-2 --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
+	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  demos/experts/MountainToyCarFullState-v1-dqn.zip \

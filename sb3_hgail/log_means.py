@@ -5,7 +5,8 @@ What D, Q and T did in a benchmark's HierGAIL runs: each ``training_log`` key av
 
 Prints, as JSON per results file, the mean of each logged value (D's accuracies, Q's log-likelihood, T's NLL and
 KL, beta, the MI reward, ...) over the iterations logged at ``--from`` env steps or later, first per seed, then
-over the seeds. Values a run did not log at an iteration (``null``) are left out of its mean.
+over the seeds. Values a run did not log at an iteration (``null``) are left out of its mean, and a seed that never
+logged a key is left out of that key's mean over the seeds. Runs without a ``training_log`` (other methods) are skipped.
 """
 
 from __future__ import annotations
@@ -22,14 +23,17 @@ from sb3_hgail.diagnose import print_json
 
 def log_means(runs: list[dict[str, Any]], start: float = 0.0) -> dict[str, Any]:
     """Per seed and over the seeds, the mean of each ``training_log`` key over the iterations from ``start`` steps on."""
-    per_seed = {}
+    per_seed: dict[int, dict[str, float]] = {}
     for run in runs:
         log = run.get("training_log")
         if not log:
             continue
+        if run["seed"] in per_seed:
+            raise ValueError(f"seed {run['seed']} appears twice; expected one run per seed")
         steps = np.asarray(log["timesteps"], dtype=float)
         if not (steps >= start).any():
-            raise ValueError(f"seed {run['seed']}: no iteration logged at {start:g} steps or later (its last: {steps[-1]:g})")
+            last = f"its last: {steps[-1]:g}" if steps.size else "it logged none"
+            raise ValueError(f"seed {run['seed']}: no iteration logged at {start:g} steps or later ({last})")
         means = {}
         for key, values in log.items():
             if key == "timesteps":
@@ -53,8 +57,13 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     report = {}
     for path in args.results:
-        runs = json.loads(path.read_text())["runs"]
-        report[str(path)] = log_means([r for r in runs if r.get("method") == "hgail"], args.start)
+        results = json.loads(path.read_text())
+        if "runs" not in results:
+            raise ValueError(f"{path}: no 'runs'; expected a results file that sb3_hgail.benchmark writes or merges")
+        try:
+            report[str(path)] = log_means([r for r in results["runs"] if r.get("method") == "hgail"], args.start)
+        except ValueError as error:
+            raise ValueError(f"{path}: {error}") from error
     print_json(report, args.out)
 
 

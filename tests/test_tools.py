@@ -174,25 +174,35 @@ def test_push_scores_of_the_shipped_demonstrations(tmp_path):
 
 def test_log_means_average_each_seed_from_a_step_on(tmp_path):
     """Each key's mean over the iterations logged from --from on, per seed and over the seeds, skipping the nulls of
-    a value not logged at an iteration; runs without a log, or a start past every iteration, are refused by name."""
+    a value not logged at an iteration and the seeds that never logged a key, and runs without a log; a start past
+    every iteration, a seed twice, no log at all or a file without runs is refused, naming it."""
     from sb3_hgail.log_means import log_means, main
 
     runs = [
         {"seed": 0, "method": "hgail", "training_log": {"timesteps": [1, 2, 3], "train/beta": [9.0, 1.0, 2.0]}},
         {"seed": 1, "method": "hgail", "training_log": {"timesteps": [1, 2, 3], "train/beta": [9.0, None, 4.0]}},
+        {"seed": 2, "method": "hgail", "training_log": {"timesteps": [1, 2], "train/beta": [None, None]}},
+        {"seed": 3, "method": "hgail"},
     ]
     means = log_means(runs, start=2)
-    assert means["per_seed"] == {0: {"train/beta": 1.5}, 1: {"train/beta": 4.0}}
-    assert means["mean"] == {"train/beta": 2.75} and means["seeds"] == [0, 1]
+    assert means["per_seed"] == {0: {"train/beta": 1.5}, 1: {"train/beta": 4.0}, 2: {}}
+    assert means["mean"] == {"train/beta": 2.75} and means["seeds"] == [0, 1, 2]
     assert log_means(runs)["per_seed"][0]["train/beta"] == 4.0
-    with pytest.raises(ValueError, match="seed 0: no iteration logged at 4 steps or later"):
-        log_means(runs, start=4)
+    with pytest.raises(ValueError, match="seed 2: no iteration logged at 3 steps or later"):
+        log_means(runs, start=3)
+    with pytest.raises(ValueError, match="seed 0 appears twice"):
+        log_means([runs[0], runs[0]])
     with pytest.raises(ValueError, match="no run has a training_log"):
         log_means([{"seed": 0, "method": "ppo"}])
     results = tmp_path / "results.json"
     results.write_text(json.dumps({"runs": [*runs, {"seed": 0, "method": "ppo"}]}))
     main([str(results), "--from", "2", "--out", str(tmp_path / "means.json")])
     assert json.loads((tmp_path / "means.json").read_text())[str(results)]["mean"] == {"train/beta": 2.75}
+    with pytest.raises(ValueError, match=r"results\.json: seed 0: no iteration logged at 9 steps"):
+        main([str(results), "--from", "9"])
+    (tmp_path / "single.json").write_text(json.dumps(runs[0]))
+    with pytest.raises(ValueError, match=r"single\.json: no 'runs'"):
+        main([str(tmp_path / "single.json")])
 
 
 def test_start_positions_of_the_discrete_experts(tmp_path):
