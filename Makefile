@@ -69,7 +69,7 @@ benchmark: $(STAMP)
 	# Seeds 3 and 4 of this one ran as benchmark run --seed S, then benchmark merge.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 300}'
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
 	$(MAKE) benchmark-reliability
 	$(MAKE) benchmark-fetch
 	$(MAKE) benchmark-mujoco
@@ -80,11 +80,12 @@ benchmark: $(STAMP)
 # nothing else running (docs/benchmarks.md, "Reliability").
 RELIABILITY := $(PY) -m sb3_hgail.benchmark --seeds 10 --timesteps 3e5 --workers 1 --method hgail
 COST_PAIR := $(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2
-# The lean schedules: T 2 steps a rollout on 1024 demonstration steps and 300 after the CVAE (LEAN_T); with them, Q 2
-# epochs and D 1 on minibatches of 512 and the CVAE 20 epochs (LEAN; LEAN_Q1: Q 1 epoch).
-LEAN := "transition_steps": 2, "transition_batch_size": 1024, "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20, "pretrain_transition_steps": 300
-LEAN_Q1 := "transition_steps": 2, "transition_batch_size": 1024, "posterior_epochs": 1, "aux_batch_size": 512, "pretrain_epochs": 20, "pretrain_transition_steps": 300
+# The lean schedules: T 2 steps a rollout on 1024 demonstration steps and 300 after the CVAE (LEAN_T); Q 2 epochs and
+# D 1 on minibatches of 512 and the CVAE 20 epochs (LEAN_DQ); both (LEAN; LEAN_Q1: Q 1 epoch).
 LEAN_T := "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 300
+LEAN_DQ := "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20
+LEAN := $(LEAN_T), $(LEAN_DQ)
+LEAN_Q1 := $(LEAN_T), "posterior_epochs": 1, "aux_batch_size": 512, "pretrain_epochs": 20
 benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k --hyperparams '{"beta_lr": 0.01}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{"beta_lr": 0.1}'
@@ -183,7 +184,7 @@ benchmark-reliability: $(STAMP)
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# The setting on lean schedules (docs/benchmarks.md, "Cheaper updates"). -lean: Q one epoch, the weaker set stopped
 	# after 7 seeds and merged; -lean-q2: Q's two epochs, on the discrete car's chain-4 setting stopped after 4 seeds and
-	# merged; -lean-dq: LEAN without LEAN_T's keys, stopped after 5 seeds and merged. Probes with the CVAE's 50 epochs kept,
+	# merged; -lean-dq: LEAN_DQ alone, stopped after 5 seeds and merged. Probes with the CVAE's 50 epochs kept,
 	# in results/probes/: -lean-cvae-50 (LEAN_Q1 without "pretrain_epochs", 2 seeds), -lean-q2-cvae-50 (LEAN without it, 4).
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1)}'
@@ -199,7 +200,7 @@ benchmark-reliability: $(STAMP)
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-dq --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20}'
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_DQ)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
