@@ -49,23 +49,28 @@ clean:
 
 # The committed results in results/ were made by these commands (about 1.5 hours on 2 cores; see docs/benchmarks.md).
 # The continuous car's zoo entry took beta_lr 0.1 after most of its runs: those pin the 0.01 they ran at, which is
-# the constructor's default and the discrete car's (no-bottleneck needs no pin: there beta stays 0).
+# the constructor's default and the discrete car's (no-bottleneck needs no pin: there beta stays 0). Later it took
+# the setting on lean T: the runs made before then pin what they ran at, the entry's old chain and T's full
+# updates (V1_CHAIN, V1_T: the constructor's defaults, and the discrete car's, where a loop runs both cars).
+V1_CHAIN := "initial_latent": "uniform", "label_tau": 1.0, "transition_horizon": 1
+V1_T := "transition_steps": 5, "transition_batch_size": null, "pretrain_transition_steps": 1000
 benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost \
-	  --hyperparams '{"beta_lr": 0.01}'
+	  --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
+	# Its HierGAIL, CVAE and CVAE+T2M rows ran again at the entry's setting on lean T (benchmark run, then merge).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo --workers 1
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{$(V1_CHAIN), $(V1_T), "kl_limit": 1e9}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch \
-	  --hyperparams '{"pretrain_epochs": 0, "beta_lr": 0.01}'
+	  --hyperparams '{$(V1_CHAIN), $(V1_T), "pretrain_epochs": 0, "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 5e5 --tag=-500k
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k --hyperparams '{"beta_lr": 0.01}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	# Seeds 3 and 4 of this one ran as benchmark run --seed S, then benchmark merge.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
@@ -87,23 +92,23 @@ LEAN_DQ := "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20
 LEAN := $(LEAN_T), $(LEAN_DQ)
 LEAN_Q1 := $(LEAN_T), "posterior_epochs": 1, "aux_batch_size": 512, "pretrain_epochs": 20
 benchmark-reliability: $(STAMP)
-	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k --hyperparams '{"beta_lr": 0.01}'
-	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{"beta_lr": 0.1}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.1}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak \
-	  --hyperparams '{"beta_lr": 0.01, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-beta-lr-0.1 \
-	  --hyperparams '{"beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{"transition_std_floor": 0.05, "kl_limit": 3.0}'
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
-	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{"previous_latent": "mean", "beta_lr": 0.01}' || exit 1; \
+	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{$(V1_CHAIN), $(V1_T), "previous_latent": "mean", "beta_lr": 0.01}' || exit 1; \
 	done
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-beta-lr-0.1 \
-	  --hyperparams '{"label_tau": 0.05, "beta_lr": 0.1}'
+	  --hyperparams '{$(V1_T), "initial_latent": "uniform", "transition_horizon": 1, "label_tau": 0.05, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05, "beta_lr": 0.01}'
+	  --tag=-300k-label-tau-0.05 --hyperparams '{$(V1_T), "initial_latent": "uniform", "transition_horizon": 1, "label_tau": 0.05, "beta_lr": 0.01}'
 	for seed in 5 7; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.zip \
 	    --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.json || exit 1; \
@@ -117,12 +122,12 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
 	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCarContinuous-v1 --tag=-300k-tbatch-1024.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.01}'
+	  --tag=-300k-tbatch-1024 --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.01}'
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-tbatch-1024-beta-lr-0.1 \
-	    --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' && \
+	    --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1}' && \
 	  $(RELIABILITY) --task $$task --tag=-300k-weak-tbatch-1024-beta-lr-0.1 \
-	    --hyperparams "{\"transition_batch_size\": 1024, \"beta_lr\": 0.1, \"demonstrations\": \"demos/weak/$$task\"}" || exit 1; \
+	    --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1, "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
 	done
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-tbatch-1024 \
 	  --hyperparams '{"transition_batch_size": 1024, "demonstrations": "demos/weak/MountainToyCar-v1"}'
@@ -142,19 +147,19 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-4-beta-lr-0.1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-horizon-4-beta-lr-0.1 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
+	  --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
 	# The same on windows tiling the full batch, at commit 6553436, stopped after 4 seeds (results/probes/):
 	# --tag=-300k-label-tau-0.05-horizon-4-tiled-beta-lr-0.1, with the hyperparameters of the line above.
 	# T's mean-chain term beside eq. (5)'s on every step, over tiled windows (the current transition_horizon).
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
-	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
 	  $(RELIABILITY) --task $$task --tag=-300k-weak-label-tau-0.05-chain-4-beta-lr-0.1 --hyperparams \
-	    "{\"label_tau\": 0.05, \"transition_horizon\": 4, \"beta_lr\": 0.1, \"demonstrations\": \"demos/weak/$$task\"}" || exit 1; \
+	    '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
 	done
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1 \
-	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1}' || exit 1; \
 	done
 	# D's gradient penalty on the 4-step chain, stopped after 4 and 6 seeds (results/probes/): its shipped-set line with
 	# --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-gp-10 and "disc_gradient_penalty": 10.0 added, and -gp-1 with 1.0.
@@ -165,23 +170,23 @@ benchmark-reliability: $(STAMP)
 	# the discrete car's 4-step chain line with --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-zero-start and
 	# "initial_latent": "zero" added (stopped after 3 seeds).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 7 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-beta-lr-0.1-kl-3 --hyperparams '{"beta_lr": 0.1, "kl_limit": 3.0}'
+	  --tag=-300k-beta-lr-0.1-kl-3 --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.1, "kl_limit": 3.0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-beta-lr-0.1-pretrain-kl-1 --hyperparams '{"beta_lr": 0.1, "pretrain_kl_coef": 1.0}'
+	  --tag=-300k-beta-lr-0.1-pretrain-kl-1 --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.1, "pretrain_kl_coef": 1.0}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1-zero-start \
-	  --hyperparams '{"beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), "label_tau": 1.0, "transition_horizon": 1, "beta_lr": 0.1, "initial_latent": "zero"}'
 	# Stopped after 5 seeds, then merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-beta-lr-0.1-zero-start \
-	  --hyperparams '{"beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  --hyperparams '{$(V1_T), "label_tau": 1.0, "transition_horizon": 1, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# c_{-1} = 0 with the slow labels and the 8-step chain: the continuous car's setting, on both sets.
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# The setting on lean schedules (docs/benchmarks.md, "Cheaper updates"). -lean: Q one epoch, the weaker set stopped
 	# after 7 seeds and merged; -lean-q2: Q's two epochs, on the discrete car's chain-4 setting stopped after 4 seeds and
 	# merged; -lean-dq: LEAN_DQ alone, stopped after 5 seeds and merged. Probes with the CVAE's 50 epochs kept,
@@ -200,19 +205,23 @@ benchmark-reliability: $(STAMP)
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-dq --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_DQ)}'
+	  '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_DQ)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
+	# Lean T with the pre-training cut as well (the CVAE 20 epochs, T 100 steps after it), stopped after 5 seeds, merged.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 100, "pretrain_epochs": 20}'
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json
 	# Their cost, side by side with nothing else running, pair after pair (the -repeat-N tags measure again).
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-repeat-2 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
 	for tag in lean-q2 lean-q2-repeat-2 lean-q2-repeat-3 lean-q2-repeat-4; do \
 	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \
 	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN)}' || exit 1; \
@@ -247,16 +256,17 @@ benchmark-reliability: $(STAMP)
 	done
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	    --tag=-cost-300k --hyperparams '{"beta_lr": 0.01}' || exit 1; \
+	    --tag=-cost-300k --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	    --tag=-cost-300k-tbatch-1024-beta-lr-0.1 --hyperparams '{"transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
+	    --tag=-cost-300k-tbatch-1024-beta-lr-0.1 \
+	    --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
-	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
 	done
 	# Where the cost goes: the two cars' profiles side by side, as committed (results/cost/).
 	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost & \
-	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost --hyperparams '{"beta_lr": 0.01}'; \
+	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'; \
 	status=$$?; wait $$! && exit $$status
 
 # FetchPickAndPlace, one (method, seed) run at a time, each with its own results file in results/runs/. HierGAIL and
