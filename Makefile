@@ -71,8 +71,8 @@ benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
 	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
-	# Seeds 3 and 4 of this one ran as benchmark run --seed S, then benchmark merge.
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --method hgail --workers 2 \
+	# Seeds 3 to 9 of this one ran as benchmark run --seed S, then benchmark merge.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 10 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
 	$(MAKE) benchmark-reliability
