@@ -216,9 +216,11 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 100, "pretrain_epochs": 20}'
-	# T one step a rollout on 1024 demonstration steps and 100 after the CVAE, the CVAE's 50 epochs kept.
+	# T one step a rollout on 1024 demonstration steps and 100 after the CVAE, the CVAE's 50 epochs kept; both sets.
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 1, "transition_batch_size": 1024, "pretrain_transition_steps": 100}'
+	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 1, "transition_batch_size": 1024, "pretrain_transition_steps": 100, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json

@@ -49,10 +49,11 @@ MountainToyCarContinuous-v1:
   # and overshoots; on 10 seeds at 300k per demonstration set, 20 of 20 end at success 1.00 against 17 of 20
   # (docs/benchmarks.md, "A faster dual step").
   beta_lr: 0.1
-  # The setting that meets the reliability targets but the cost (docs/benchmarks.md, "Reliability"): c_{-1} = 0, T's
-  # labels from a slow copy of Q, T fitted along 8 steps of its own mean chain beside eq. (5), and T's lean updates
-  # (2 steps a rollout on 1024 demonstration steps, 300 after the CVAE). 10 seeds at 300k per demonstration set: all
-  # at 1.00 and holding, sub-task accuracy 0.90 and 0.88; at 1M, 10 seeds at 1.00 and holding (accuracy 0.89).
+  # The setting that meets the reliability targets at 300k but the cost (docs/benchmarks.md, "Reliability"):
+  # c_{-1} = 0, T's labels from a slow copy of Q, T fitted along 8 steps of its own mean chain beside eq. (5), and T's
+  # lean updates (2 steps a rollout on 1024 demonstration steps, 300 after the CVAE). 10 seeds at 300k per
+  # demonstration set: all at 1.00 and holding, sub-task accuracy 0.90 and 0.88; at 1M, 10 shipped-set seeds at 1.00
+  # and holding, accuracy 0.89.
   initial_latent: "zero"
   label_tau: 0.05
   transition_horizon: 8
