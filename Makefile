@@ -91,6 +91,10 @@ LEAN_T := "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transi
 LEAN_DQ := "posterior_epochs": 2, "aux_batch_size": 512, "pretrain_epochs": 20
 LEAN := $(LEAN_T), $(LEAN_DQ)
 LEAN_Q1 := $(LEAN_T), "posterior_epochs": 1, "aux_batch_size": 512, "pretrain_epochs": 20
+# Past lean T: one T step a rollout and 100 after the CVAE (LEAN_T1); lean T with the CVAE at 20 epochs and T's
+# 100 steps after it (LEAN_TP).
+LEAN_T1 := "transition_steps": 1, "transition_batch_size": 1024, "pretrain_transition_steps": 100
+LEAN_TP := "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 100, "pretrain_epochs": 20
 benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-beta-lr-0.1 --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.1}'
@@ -215,12 +219,12 @@ benchmark-reliability: $(STAMP)
 	# Lean T with the pre-training cut as well (the CVAE 20 epochs, T 100 steps after it), stopped after 5 seeds, merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 100, "pretrain_epochs": 20}'
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_TP)}'
 	# T one step a rollout on 1024 demonstration steps and 100 after the CVAE, the CVAE's 50 epochs kept; both sets.
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 1, "transition_batch_size": 1024, "pretrain_transition_steps": 100}'
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T1)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 1, "transition_batch_size": 1024, "pretrain_transition_steps": 100, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json
@@ -239,9 +243,9 @@ benchmark-reliability: $(STAMP)
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t-repeat-3 \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 1, "transition_batch_size": 1024, "pretrain_transition_steps": 100}'
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T1)}'
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 100, "pretrain_epochs": 20}'
+	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_TP)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-2 --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
