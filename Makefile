@@ -54,6 +54,8 @@ clean:
 # updates (V1_CHAIN, V1_T: the constructor's defaults, and the discrete car's, where a loop runs both cars).
 V1_CHAIN := "initial_latent": "uniform", "label_tau": 1.0, "transition_horizon": 1
 V1_T := "transition_steps": 5, "transition_batch_size": null, "pretrain_transition_steps": 1000
+# The continuous car's setting (its zoo entry now, with lean T): c_{-1} = 0, slow labels, the 8-step chain.
+SETTING := "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"
 benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost \
@@ -70,11 +72,11 @@ benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
-	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), $(SETTING)}'
 	# Seeds 3 to 9 of this one ran as benchmark run --seed S, then benchmark merge.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 10 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
+	  '{$(SETTING), $(LEAN_T)}'
 	$(MAKE) benchmark-reliability
 	$(MAKE) benchmark-fetch
 	$(MAKE) benchmark-mujoco
@@ -185,74 +187,74 @@ benchmark-reliability: $(STAMP)
 	  --hyperparams '{$(V1_T), "label_tau": 1.0, "transition_horizon": 1, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# c_{-1} = 0 with the slow labels and the 8-step chain: the continuous car's setting, on both sets.
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
-	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), $(SETTING)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
-	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), $(SETTING)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start --hyperparams \
-	  '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  '{$(V1_T), $(SETTING), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# The setting on lean schedules (docs/benchmarks.md, "Cheaper updates"). -lean: Q one epoch, the weaker set stopped
 	# after 7 seeds and merged; -lean-q2: Q's two epochs, on the discrete car's chain-4 setting stopped after 4 seeds and
 	# merged; -lean-dq: LEAN_DQ alone, stopped after 5 seeds and merged. Probes with the CVAE's 50 epochs kept,
 	# in results/probes/: -lean-cvae-50 (LEAN_Q1 without "pretrain_epochs", 2 seeds), -lean-q2-cvae-50 (LEAN without it, 4).
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1)}'
+	  '{$(SETTING), $(LEAN_Q1)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 7 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_Q1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  '{$(SETTING), $(LEAN_Q1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-q2 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN)}'
+	  '{$(SETTING), $(LEAN)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-q2 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  '{$(SETTING), $(LEAN), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-q2 \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-dq --hyperparams \
-	  '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_DQ)}'
+	  '{$(V1_T), $(SETTING), $(LEAN_DQ)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
+	  '{$(SETTING), $(LEAN_T)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  '{$(SETTING), $(LEAN_T), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
 	# Lean T with the pre-training cut as well (the CVAE 20 epochs, T 100 steps after it), stopped after 5 seeds, merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_TP)}'
+	  '{$(SETTING), $(LEAN_TP)}'
 	# T one step a rollout on 1024 demonstration steps and 100 after the CVAE, the CVAE's 50 epochs kept; both sets.
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T1)}'
+	  '{$(SETTING), $(LEAN_T1)}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
+	  '{$(SETTING), $(LEAN_T1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json
 	# Their cost, side by side with nothing else running, pair after pair (the -repeat-N tags measure again).
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-repeat-2 \
-	  --hyperparams '{$(V1_T), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"}'
+	  --hyperparams '{$(V1_T), $(SETTING)}'
 	for tag in lean-q2 lean-q2-repeat-2 lean-q2-repeat-3 lean-q2-repeat-4; do \
 	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \
-	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN)}' || exit 1; \
+	    --hyperparams '{$(SETTING), $(LEAN)}' || exit 1; \
 	done
 	for tag in lean-t lean-t-repeat-2; do \
 	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \
-	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}' || exit 1; \
+	    --hyperparams '{$(SETTING), $(LEAN_T)}' || exit 1; \
 	done
 	# Lean T again (the zoo entry now), then the two cuts past it, in one hour.
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t-repeat-3 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
+	  --hyperparams '{$(SETTING), $(LEAN_T)}'
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T1)}'
+	  '{$(SETTING), $(LEAN_T1)}'
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_TP)}'
+	  '{$(SETTING), $(LEAN_TP)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-2 --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero", $(LEAN_T)}'
+	  --hyperparams '{$(SETTING), $(LEAN_T)}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  demos/experts/MountainToyCarFullState-v1-dqn.zip \
