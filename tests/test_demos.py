@@ -227,12 +227,16 @@ def test_shipped_manifests_match_the_shipped_files(env_id):
 
 
 @pytest.mark.parametrize(
-    "env_id, timesteps, longer",
-    [("MountainToyCarContinuous-v1", 15_000, 1.5), ("MountainToyCar-v1", 45_000, 1.1)],
+    "folder_name, env_id, timesteps, longer",
+    [
+        ("weak", "MountainToyCarContinuous-v1", 15_000, 1.5),
+        ("weak", "MountainToyCar-v1", 45_000, 1.1),
+        ("weak-ppo", "MountainToyCar-v1", 5_248, 1.2),
+    ],
 )
-def test_the_weak_experts_set_is_longer_and_swings_more_than_the_shipped_one(env_id, timesteps, longer):
-    """The second set of each car: an early checkpoint of its expert's run, slower to the goal."""
-    folder = paths.data_path("demos") / "weak" / env_id
+def test_the_weak_experts_set_is_longer_and_swings_more_than_the_shipped_one(folder_name, env_id, timesteps, longer):
+    """The weaker sets of each car: an early checkpoint of an expert's run, slower to the goal."""
+    folder = paths.data_path("demos") / folder_name / env_id
     weak = load(str(folder), env_id)
     manifest = verify_manifest(folder, weak)
     assert manifest["expert"]["timesteps"] == timesteps and "checkpoint" in manifest["expert"]["hyperparameters"]

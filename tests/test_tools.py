@@ -206,8 +206,8 @@ def test_log_means_average_each_seed_from_a_step_on(tmp_path):
 
 
 def test_start_positions_of_the_discrete_experts(tmp_path):
-    """The weak set's expert fails from the lowest starts, the shipped one from none; a HierGAIL zip acts on the
-    position-only task; a task other than a toy car is refused by name."""
+    """The weak set's DQN fails from the lowest starts, the shipped one and the weak-ppo set's PPO from none; a HierGAIL
+    zip acts on the position-only task; a task other than a toy car is refused by name."""
     from sb3_hgail import HierGAIL
     from sb3_hgail.start_positions import main, start_positions
 
@@ -215,6 +215,8 @@ def test_start_positions_of_the_discrete_experts(tmp_path):
     assert weak == {"env": "MountainToyCarFullState-v1", "success_rate": 0.8, "failed_starts": [-0.6], "starts": 5}
     shipped = start_positions("demos/experts/MountainToyCarFullState-v1-dqn.zip", "MountainToyCar-v1", points=5)
     assert shipped["success_rate"] == 1.0 and shipped["failed_starts"] == []
+    ppo = start_positions("demos/weak-ppo/experts/MountainToyCarFullState-v1-ppo.zip", "MountainToyCar-v1", points=41)
+    assert ppo["success_rate"] == 1.0 and ppo["failed_starts"] == [], "under its VecNormalize statistics"
     HierGAIL("MlpPolicy", "MountainToyCar-v1", **TINY).save(tmp_path / "untrained.zip")
     main([str(tmp_path / "untrained.zip"), "--env", "MountainToyCar-v1", "--points", "2", "--out", str(tmp_path / "s.json")])
     untrained = json.loads((tmp_path / "s.json").read_text())[str(tmp_path / "untrained.zip")]
