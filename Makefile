@@ -253,9 +253,12 @@ benchmark-reliability: $(STAMP)
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
-	# The 16-step chain on the shipped set.
-	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
+	# The 16-step chain on the shipped set and on the DQN's weaker set, stopped after 4 and 3 seeds and merged.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-weak-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed1.zip \
 	  --env MountainToyCar-v1 --episodes 100 \
 	  --out results/diagnose/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed1.json
@@ -285,6 +288,11 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
+	# The 16-step chain, then the 4-step chain again, in one hour.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-3 --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
 	  --hyperparams '{$(SETTING), $(LEAN_T)}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
