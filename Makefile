@@ -228,15 +228,18 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t1 --hyperparams \
 	  '{$(SETTING), $(LEAN_T1), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	# The discrete car's 4-step chain with D's input noise (the authors' code's 0.01 on the discrete car, here 0.1) and with
-	# lambda_1 at half the entry's, each stopped after 6 and 5 seeds and merged.
+	# lambda_1 at half the entry's (5 seeds); the first stopped after 6 seeds and merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-d-noise-0.1 \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "disc_input_noise": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.05 \
 	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "mi_coef": 0.05}'
-	# A 2-step chain on the two seeds that label_tau 0.05 alone ends at 0.00: benchmark run --seed 5 and --seed 7
-	# --tag=-300k-label-tau-0.05-chain-2 with "label_tau": 0.05, "transition_horizon": 2 (results/runs/).
+	# A 2-step chain on the two seeds that label_tau 0.05 alone ends at 0.00.
+	for seed in 5 7; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-2 --hyperparams '{"label_tau": 0.05, "transition_horizon": 2}' || exit 1; \
+	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCar-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1.json \
 	  results/MountainToyCar-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.05.json --from 2e5 \
 	  --out results/logs/MountainToyCar-v1-300k-chain-4-late.json
@@ -253,15 +256,19 @@ benchmark-reliability: $(STAMP)
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
-	# The 16-step chain on the shipped set and on the DQN's weaker set, stopped after 4 and 3 seeds and merged.
+	# The 16-step chain on the shipped set (stopped after 4 seeds, merged) and on the DQN's weaker set (3 seeds).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
-	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed1.zip \
-	  --env MountainToyCar-v1 --episodes 100 \
-	  --out results/diagnose/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed1.json
+	for seed in 0 1 2 3; do \
+	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed$$seed.zip \
+	    --env MountainToyCar-v1 --episodes 100 \
+	    --out results/diagnose/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed$$seed.json || exit 1; \
+	done
+	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak-ppo/experts/MountainToyCarFullState-v1-ppo.zip \
+	  --out results/starts/MountainToyCar-v1-weak-ppo.json
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json

@@ -250,6 +250,21 @@ def test_the_weak_experts_set_is_longer_and_swings_more_than_the_shipped_one(fol
     assert reversals(weak) > reversals(good)
 
 
+def test_the_weak_ppo_set_covers_the_low_starts_that_the_dqn_weak_set_misses():
+    """What sets the PPO set apart from the DQN's weaker one: episodes from the lowest starts, which that DQN fails
+    from; and its expert, with the VecNormalize statistics it acts through, is the one its manifest records."""
+    folder = paths.data_path("demos") / "weak-ppo" / "MountainToyCar-v1"
+    manifest = verify_manifest(folder, load(str(folder), "MountainToyCar-v1"))
+    lowest_start = {
+        name: min(t.obs[0, 0] for t in load(str(paths.data_path("demos") / name / "MountainToyCar-v1")))
+        for name in ("weak-ppo", "weak")
+    }
+    assert lowest_start["weak-ppo"] < -0.59 and lowest_start["weak"] > -0.56
+    experts = folder.parent / "experts"
+    assert sha256_file(folder.parent / manifest["expert"]["zip"]) == manifest["expert"]["zip_sha256"]
+    assert sha256_file(experts / manifest["expert"]["vecnormalize"]) == manifest["expert"]["vecnormalize_sha256"]
+
+
 def test_shipped_expert_reproduces_the_shipped_demos(tmp_path):
     manifest = json.loads(manifest_path(bundled_demos_path("MountainToyCar-v1")).read_text())
     expert_zip = bundled_demos_path("MountainToyCar-v1").parent / manifest["expert"]["zip"]
