@@ -251,18 +251,21 @@ def test_the_weak_experts_set_is_longer_and_swings_more_than_the_shipped_one(fol
 
 
 def test_the_weak_ppo_set_covers_the_low_starts_that_the_dqn_weak_set_misses():
-    """What sets the PPO set apart from the DQN's weaker one: episodes from the lowest starts, which that DQN fails
-    from; and its expert, with the VecNormalize statistics it acts through, is the one its manifest records."""
+    """What sets the PPO set apart from the DQN's weaker one: episodes from the lowest starts (below -0.5625, the 8 of
+    start_positions' 41 starts that the DQN fails from); and its expert, with the VecNormalize statistics it acts
+    through, is the one its manifest records and the docs describe."""
     folder = paths.data_path("demos") / "weak-ppo" / "MountainToyCar-v1"
     manifest = verify_manifest(folder, load(str(folder), "MountainToyCar-v1"))
-    lowest_start = {
-        name: min(t.obs[0, 0] for t in load(str(paths.data_path("demos") / name / "MountainToyCar-v1")))
+    low_starts = {
+        name: sum(t.obs[0, 0] < -0.5625 for t in load(str(paths.data_path("demos") / name / "MountainToyCar-v1")))
         for name in ("weak-ppo", "weak")
     }
-    assert lowest_start["weak-ppo"] < -0.59 and lowest_start["weak"] > -0.56
+    assert low_starts == {"weak-ppo": 9, "weak": 0}
     experts = folder.parent / "experts"
+    assert manifest["expert"]["zip_sha256"].startswith("1e63f6e18443")
     assert sha256_file(folder.parent / manifest["expert"]["zip"]) == manifest["expert"]["zip_sha256"]
     assert sha256_file(experts / manifest["expert"]["vecnormalize"]) == manifest["expert"]["vecnormalize_sha256"]
+    assert manifest["expert"]["evaluation"]["success_rate"] == 1.0
 
 
 def test_shipped_expert_reproduces_the_shipped_demos(tmp_path):

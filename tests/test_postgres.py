@@ -109,6 +109,10 @@ def test_two_workers_fill_one_study_and_a_killed_workers_trial_is_failed(postgre
     while not study.get_trials(states=(TrialState.RUNNING,)):
         assert time.time() < deadline and slow.poll() is None, "the worker never started its trial"
         time.sleep(0.5)
+    # Its heartbeat thread writes a first beat just after the trial starts; a trial killed before that has no heartbeat,
+    # and optuna never counts it stale. Two intervals later it has beaten.
+    time.sleep(2)
+    assert slow.poll() is None, "the worker ended inside its trial"
     slow.send_signal(signal.SIGKILL)
     slow.wait()
     (running,) = study.get_trials(states=(TrialState.RUNNING,))
