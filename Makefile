@@ -56,6 +56,8 @@ V1_CHAIN := "initial_latent": "uniform", "label_tau": 1.0, "transition_horizon":
 V1_T := "transition_steps": 5, "transition_batch_size": null, "pretrain_transition_steps": 1000
 # The continuous car's setting (its zoo entry now, with lean T): c_{-1} = 0, slow labels, the 8-step chain.
 SETTING := "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"
+# The discrete car's best shipped-set setting: the slow labels, T along 4 steps of its own mean chain, the faster dual step.
+CHAIN_4 := "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1
 benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost \
@@ -151,17 +153,17 @@ benchmark-reliability: $(STAMP)
 	  --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-4-beta-lr-0.1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	  '{$(CHAIN_4), "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-horizon-4-beta-lr-0.1 \
-	  --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
+	  --hyperparams '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4)}'
 	# The same on windows tiling the full batch, at commit 6553436, stopped after 4 seeds (results/probes/):
 	# --tag=-300k-label-tau-0.05-horizon-4-tiled-beta-lr-0.1, with the hyperparameters of the line above.
 	# T's mean-chain term beside eq. (5)'s on every step, over tiled windows (the current transition_horizon).
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
-	    --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4)}' || exit 1; \
 	  $(RELIABILITY) --task $$task --tag=-300k-weak-label-tau-0.05-chain-4-beta-lr-0.1 --hyperparams \
-	    '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
+	    '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4), "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
 	done
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1 \
@@ -208,7 +210,7 @@ benchmark-reliability: $(STAMP)
 	  '{$(SETTING), $(LEAN), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-q2 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN)}'
+	  --hyperparams '{$(CHAIN_4), $(LEAN)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-dq --hyperparams \
 	  '{$(V1_T), $(SETTING), $(LEAN_DQ)}'
@@ -217,7 +219,7 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
 	  '{$(SETTING), $(LEAN_T), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
+	  --hyperparams '{$(CHAIN_4), $(LEAN_T)}'
 	# Lean T with the pre-training cut as well (the CVAE 20 epochs, T 100 steps after it), stopped after 5 seeds, merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
@@ -231,10 +233,10 @@ benchmark-reliability: $(STAMP)
 	# lambda_1 at half the entry's (5 seeds); the first stopped after 6 seeds and merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-d-noise-0.1 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "disc_input_noise": 0.1}'
+	  --hyperparams '{$(CHAIN_4), "disc_input_noise": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.05 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "mi_coef": 0.05}'
+	  --hyperparams '{$(CHAIN_4), "mi_coef": 0.05}'
 	# A 2-step chain on the two seeds that label_tau 0.05 alone ends at 0.00.
 	for seed in 5 7; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
@@ -247,7 +249,7 @@ benchmark-reliability: $(STAMP)
 	# seeds and merged, and the zoo entry as it is.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(CHAIN_4), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-ppo --hyperparams '{"demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	# Longer chains on it: 8 steps (3 seeds) and 16 (seeds 3 to 9 ran as benchmark run --seed S, then benchmark merge).
@@ -291,15 +293,15 @@ benchmark-reliability: $(STAMP)
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
 	  '{$(SETTING), $(LEAN_TP)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-2 --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-2 --hyperparams '{$(CHAIN_4)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, $(LEAN_T)}'
+	  --hyperparams '{$(CHAIN_4), $(LEAN_T)}'
 	# The 16-step chain, then the 4-step chain again, in one hour.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-3 --hyperparams '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}'
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-3 --hyperparams '{$(CHAIN_4)}'
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
 	  --hyperparams '{$(SETTING), $(LEAN_T)}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
@@ -327,7 +329,7 @@ benchmark-reliability: $(STAMP)
 	    --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
-	    --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4)}' || exit 1; \
 	done
 	# Where the cost goes: the two cars' profiles side by side, as committed (results/cost/).
 	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost & \
