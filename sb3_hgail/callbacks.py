@@ -57,6 +57,7 @@ DEFAULT_HPARAMS = (
     "transition_steps",
     "transition_batch_size",
     "transition_horizon",
+    "transition_chain_coef",
     "aux_batch_size",
     "aux_net_arch",
     "pretrain_epochs",

@@ -599,6 +599,9 @@ def test_transition_horizon_unrolls_t_on_its_own_mean_and_restarts_at_episode_st
         assert stats.nll.item() == pytest.approx(0.5 + constant)
         assert chain_nll.item() == pytest.approx(expected + constant)
         assert stats.loss.item() == pytest.approx(stats.nll.item() + chain_nll.item())  # beta = 0
+    model.transition_chain_coef = 0.25  # the chain term's weight beside eq. (5)'s
+    stats, chain_nll = model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0)
+    assert stats.loss.item() == pytest.approx(stats.nll.item() + 0.25 * chain_nll.item())
     model.transition_horizon = 1  # eq. (5) alone
     model.expert = model.expert._replace(episode_starts=one_episode)
     stats, chain_nll = model._transition_chain_loss(states, zeros, zeros, batch_size, r, 2.0)

@@ -80,6 +80,7 @@ HYPERPARAMETER_RANGES = {
     "posterior_epochs": AT_LEAST_ONE,
     "transition_steps": AT_LEAST_ONE,
     "transition_horizon": AT_LEAST_ONE,
+    "transition_chain_coef": NON_NEGATIVE,
     "transition_batch_size": BATCH_SIZE,
     "aux_batch_size": AT_LEAST_ONE,
     "pretrain_epochs": COUNT,
@@ -159,6 +160,7 @@ class HierGAIL(PPO):
         random offset, so each gradient step sees every demonstration step, once each but for fewer than
         ``transition_horizon`` where the last window wraps round, as eq. (5)'s full batch does; with a batch size
         they are ``transition_batch_size // transition_horizon`` windows drawn at random
+    :param transition_chain_coef: the weight of that chain term beside eq. (5)'s (with ``transition_horizon`` above 1)
     :param aux_batch_size: minibatch size for D and Q
     :param aux_net_arch: hidden layers of T, Q and D
     :param pretrain_epochs: epochs of CVAE pre-training of Q and the policy on the demonstrations before the
@@ -212,6 +214,7 @@ class HierGAIL(PPO):
         transition_steps: int = 5,
         transition_batch_size: int | None = None,
         transition_horizon: int = 1,
+        transition_chain_coef: float = 1.0,
         aux_batch_size: int = 256,
         aux_net_arch: list[int] | None = None,
         pretrain_epochs: int = 50,
@@ -260,7 +263,7 @@ class HierGAIL(PPO):
         self.disc_gradient_penalty, self.disc_input_noise = disc_gradient_penalty, disc_input_noise
         self.disc_epochs, self.posterior_epochs, self.transition_steps = disc_epochs, posterior_epochs, transition_steps
         self.aux_batch_size, self.transition_batch_size = aux_batch_size, transition_batch_size
-        self.transition_horizon = transition_horizon
+        self.transition_horizon, self.transition_chain_coef = transition_horizon, transition_chain_coef
         self.aux_net_arch = [64, 64] if aux_net_arch is None else list(aux_net_arch)
         self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
         self.pretrain_transition_batch_size = pretrain_transition_batch_size
@@ -653,7 +656,7 @@ class HierGAIL(PPO):
             chain_nll = chain_nll - diagonal_gaussian(dist.mean, dist.stddev.detach()).log_prob(labels[step]).mean()
             mean = dist.mean
         chain_nll = chain_nll / (horizon - 1)
-        return stats._replace(loss=stats.loss + chain_nll), chain_nll
+        return stats._replace(loss=stats.loss + self.transition_chain_coef * chain_nll), chain_nll
 
     # Acting: the latent is the recurrent state, carried across calls as in sb3-contrib's RecurrentPPO.
 
