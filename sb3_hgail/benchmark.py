@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from sb3_hgail.baselines import METHODS, OFFLINE_METHODS
-from sb3_hgail.common.config import ZOO_ONLY_KEYS, task_hyperparameters
+from sb3_hgail.common.config import ZOO_ONLY_KEYS, task_hyperparameters, zoo_schedules
 from sb3_hgail.demos.manifest import package_versions
 
 
@@ -49,7 +49,7 @@ def make_task(
 
     from sb3_hgail.demos.experts import vec_normalize_kwargs
 
-    hyperparameters = {**task_hyperparameters(task), **(overrides or {})}
+    hyperparameters = zoo_schedules({**task_hyperparameters(task), **(overrides or {})})
     normalize = vec_normalize_kwargs(hyperparameters)
     monitor = {"monitor_dir": monitor_dir, "monitor_kwargs": {"info_keywords": success_keys(task)}} if monitor_dir else {}
     env = make_vec_env(task, n_envs=hyperparameters.pop("n_envs", 1), seed=seed, **monitor)

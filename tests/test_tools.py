@@ -33,6 +33,17 @@ def test_config_has_every_toy_car_and_rejects_unknown_tasks():
         task_hyperparameters("Nope-v0")
 
 
+def test_benchmark_reads_rl_zoo_s_linear_schedules():
+    from sb3_hgail.benchmark import make_task
+
+    _, hyperparameters = make_task("MountainToyCar-v1", 0, {"learning_rate": "lin_3e-4", "clip_range": 0.2})
+    schedule = hyperparameters["learning_rate"]
+    assert [schedule(p) for p in (1.0, 0.5, 0.0)] == pytest.approx([3e-4, 1.5e-4, 0.0])
+    assert hyperparameters["clip_range"] == 0.2
+    with pytest.raises(ValueError, match="learning_rate='lin_fast' is not a linear schedule"):
+        make_task("MountainToyCar-v1", 0, {"learning_rate": "lin_fast"})
+
+
 def test_benchmark_writes_results_with_provenance(tmp_path):
     overrides = {**TINY, "n_envs": 1}
     benchmark_main(

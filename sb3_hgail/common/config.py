@@ -31,3 +31,24 @@ def task_hyperparameters(task: str, config: Path = DEFAULT_CONFIG) -> dict[str, 
         # rl-zoo evaluates policy_kwargs with torch's nn in scope (activation_fn=nn.ReLU).
         hyperparameters["policy_kwargs"] = eval(hyperparameters["policy_kwargs"], {"nn": torch.nn, "th": torch})
     return hyperparameters
+
+
+# rl-zoo's linear schedules, written "lin_<start>", for the keys its ExperimentManager reads them for.
+SCHEDULE_KEYS = ("learning_rate", "clip_range", "clip_range_vf")
+
+
+def zoo_schedules(hyperparameters: dict[str, Any]) -> dict[str, Any]:
+    """``hyperparameters`` with each ``"lin_<start>"`` of :data:`SCHEDULE_KEYS` made a schedule from start to 0."""
+    from stable_baselines3.common.utils import LinearSchedule
+
+    scheduled = dict(hyperparameters)
+    for key in SCHEDULE_KEYS:
+        value = scheduled.get(key)
+        if isinstance(value, str) and value.startswith("lin_"):
+            try:
+                start = float(value[len("lin_") :])
+            except ValueError:
+                raise ValueError(f"{key}={value!r} is not a linear schedule: expected lin_<start>, e.g. lin_3e-4") from None
+            # progress_remaining runs from 1 to 0, so the value falls linearly from start at the first step to 0.
+            scheduled[key] = LinearSchedule(start, 0.0, 1.0)
+    return scheduled

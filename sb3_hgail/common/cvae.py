@@ -10,6 +10,7 @@ import torch as th
 from stable_baselines3.common.policies import ActorCriticPolicy
 
 from sb3_hgail.common.expert import ExpertData
+from sb3_hgail.common.optim import LeanAdam
 from sb3_hgail.hgail.networks import Posterior, marginal
 
 
@@ -37,7 +38,7 @@ def train_cvae(
     device = policy.device
     states = th.as_tensor(expert.observations, dtype=th.float32, device=device)
     actions = th.as_tensor(expert.actions, device=device)
-    optimizer = th.optim.Adam([*policy.parameters(), *posterior.parameters()], lr=learning_rate, foreach=True)
+    optimizer = LeanAdam([*policy.parameters(), *posterior.parameters()], lr=learning_rate)
     history = []
     for _ in range(epochs):
         losses = []

@@ -30,6 +30,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
 from sb3_hgail.common.normalize import StateNormalizer
+from sb3_hgail.common.optim import LeanAdam
 from sb3_hgail.common.validation import Range, check_choice, check_hyperparameters, check_layer_sizes
 from sb3_hgail.hgail.losses import (
     DISC_REWARDS,
@@ -312,9 +313,9 @@ class HierGAIL(PPO):
         # Q_bar, the labelling copy of Q; only with label_tau < 1, so that zips saved without one load as they were.
         self.posterior_target = copy.deepcopy(self.posterior).requires_grad_(False) if self.label_tau < 1 else None
         self.discriminator = Discriminator(state_dim, self.action_space, self.aux_net_arch).to(self.device)
-        self.transition.optimizer = th.optim.Adam(self.transition.parameters(), lr=self.transition_lr, foreach=True)
-        self.posterior.optimizer = th.optim.Adam(self.posterior.parameters(), lr=self.posterior_lr, foreach=True)
-        self.discriminator.optimizer = th.optim.Adam(self.discriminator.parameters(), lr=self.disc_lr, foreach=True)
+        self.transition.optimizer = LeanAdam(self.transition.parameters(), lr=self.transition_lr)
+        self.posterior.optimizer = LeanAdam(self.posterior.parameters(), lr=self.posterior_lr)
+        self.discriminator.optimizer = LeanAdam(self.discriminator.parameters(), lr=self.disc_lr)
         if self.env is not None:
             self._attach(self.env)
 

@@ -87,8 +87,11 @@ class TaskTransitionModel(GaussianHead):
         # Called once per env step on a handful of rows, where torch's per-call overhead is most of the cost:
         # the same layers in numpy, on a copy of the weights taken whenever they have changed.
         x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
-        for layer in self._numpy_layers():
-            x = layer(x)
+        for weight, bias, tanh in self._numpy_layers():
+            x = np.dot(x, weight)  # the same product as x @ weight, with less overhead a call
+            x += bias
+            if tanh:
+                np.tanh(x, out=x)
         d = self.latent_dim
         # np.minimum(np.maximum()) is np.clip without its per-call overhead, the same values.
         mean, log_std = x[:, :d], np.minimum(np.maximum(x[:, d:], self.log_std_min), LOG_STD_MAX)
@@ -102,7 +105,7 @@ class TaskTransitionModel(GaussianHead):
         cache = getattr(self, "_numpy_cache", None)
         if cache is None or _weights_key(cache[0]) != cache[1]:
             parameters = [layer._parameters for layer in self.net if isinstance(layer, nn.Linear)]
-            self._numpy_cache = (parameters, _weights_key(parameters), [_numpy_layer(layer) for layer in self.net])
+            self._numpy_cache = (parameters, _weights_key(parameters), _numpy_weights(self.net))
         return self._numpy_cache[2]
 
 
@@ -112,13 +115,17 @@ def _weights_key(parameters: list[dict[str, nn.Parameter]]) -> list[tuple[int, i
     return [(id(t), t.data_ptr(), t._version) for p in parameters for t in (p["weight"], p["bias"])]
 
 
-def _numpy_layer(layer: nn.Module):
-    if isinstance(layer, nn.Linear):
-        weight, bias = layer.weight.detach().cpu().numpy().T.copy(), layer.bias.detach().cpu().numpy().copy()
-        return lambda x: x @ weight + bias
-    if isinstance(layer, nn.Tanh):
-        return np.tanh
-    raise TypeError(f"no numpy version of {type(layer).__name__}")
+def _numpy_weights(net: nn.Sequential) -> list[tuple[np.ndarray, np.ndarray, bool]]:
+    """Each linear layer's weight (transposed) and bias in numpy, and whether a tanh follows it."""
+    layers = []
+    for layer in net:
+        if isinstance(layer, nn.Linear):
+            layers.append((layer.weight.detach().cpu().numpy().T.copy(), layer.bias.detach().cpu().numpy().copy(), False))
+        elif isinstance(layer, nn.Tanh) and layers and not layers[-1][2]:
+            layers[-1] = (*layers[-1][:2], True)
+        else:
+            raise TypeError(f"no numpy version of {type(layer).__name__} at this place in T's network")
+    return layers
 
 
 class Posterior(GaussianHead):

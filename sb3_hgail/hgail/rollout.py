@@ -57,8 +57,8 @@ class LatentRolloutBuffer(RolloutBuffer):
 class LatentRolloutCallback(CallbackList):
     """
     Stands around the user's callback during ``learn``: passes every event through but ``on_rollout_end``, and
-    records the c_{t-1} and log T that :class:`~sb3_hgail.hgail.wrapper.TaskTransitionVecEnv` reports in the infos of
-    each step.
+    records the c_{t-1} and log T that :class:`~sb3_hgail.hgail.wrapper.TaskTransitionVecEnv` reports for each step
+    (its ``step_latents``, which its infos carry too).
 
     SB3 ends a rollout, callbacks included, before HierGAIL has trained D and Q and put the learned reward and its
     advantages in the buffer; HierGAIL calls :meth:`rollout_end` once they are there, so that a callback sees what
@@ -75,10 +75,7 @@ class LatentRolloutCallback(CallbackList):
 
     def _on_step(self) -> bool:
         # SB3 calls on_step between env.step and rollout_buffer.add, so this is the row that add() fills next.
-        infos = self.locals["infos"]
-        self.locals["rollout_buffer"].add_latents(
-            np.stack([info["previous_latent"] for info in infos]), np.array([info["latent_log_prob"] for info in infos])
-        )
+        self.locals["rollout_buffer"].add_latents(*self.locals["env"].step_latents)
         return super()._on_step()
 
     def _on_rollout_end(self) -> None:

@@ -49,7 +49,8 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
 
     The info of a step also tells of the latent c_t that the step was taken with: ``info["previous_latent"]`` is the
     c_{t-1} that T read (a fresh c_{-1} at an episode's first step) and ``info["latent_log_prob"]`` is
-    log T(c_t | c_{t-1}, s_t) as T was when it drew c_t, which HierGAIL scores the importance weight of eq. (3) with.
+    log T(c_t | c_{t-1}, s_t) as T was when it drew c_t, which HierGAIL scores the importance weight of eq. (3) with;
+    ``step_latents`` holds the two for all envs, as arrays.
 
     :param venv: the vectorized env (``VecNormalize`` goes inside this wrapper, so the latent is never normalised)
     :param latent_dim: size of the sub-task latent
@@ -82,6 +83,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
         self.previous_latents = np.zeros_like(self.latents)
         self.carried = np.zeros_like(self.latents)  # the c_{t-1} that T reads at the next step
         self.latent_log_probs = np.zeros(self.num_envs, dtype=np.float32)
+        self.step_latents = (self.previous_latents, self.latent_log_probs)  # c_{t-1} and log T of the last step
 
     def seed(self, seed: int | None = None):
         self.rng = np.random.default_rng(seed)
@@ -109,9 +111,11 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     def step_wait(self) -> VecEnvStepReturn:
         observations, rewards, dones, infos = self.venv.step_wait()
         observations = self._states(observations)
-        for i, (info, reward) in enumerate(zip(infos, rewards, strict=True)):
-            info["env_reward"] = float(reward)
-            info["previous_latent"], info["latent_log_prob"] = self.previous_latents[i], float(self.latent_log_probs[i])
+        # What this step was taken with; HierGAIL's rollout buffer reads it here, the infos carry it per env.
+        self.step_latents = (self.previous_latents, self.latent_log_probs)
+        rows = zip(infos, rewards.tolist(), self.previous_latents, self.latent_log_probs.tolist(), strict=True)
+        for info, reward, previous_latent, log_prob in rows:
+            info["env_reward"], info["previous_latent"], info["latent_log_prob"] = reward, previous_latent, log_prob
         previous = self.carried.copy()
         for i in np.flatnonzero(dones):
             terminal = infos[i].get("terminal_observation")
