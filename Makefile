@@ -264,6 +264,16 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	# On the shipped set: the 16-step chain's term at half weight (4 seeds); the 4-step chain with PPO's learning rate
+	# falling linearly to 0 (seeds 3, 1 and 0, then stopped; benchmark run, then merge).
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-label-tau-0.05-chain-16-coef-0.5-beta-lr-0.1 \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "transition_chain_coef": 0.5, "beta_lr": 0.1}'
+	for seed in 3 1 0; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr --hyperparams '{$(CHAIN_4), "learning_rate": "lin_3e-4"}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr
 	for seed in 0 1 2 3; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed$$seed.zip \
 	    --env MountainToyCar-v1 --episodes 100 \

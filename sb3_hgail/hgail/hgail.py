@@ -24,7 +24,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
-from stable_baselines3.common.utils import check_for_correct_spaces, obs_as_tensor, polyak_update
+from stable_baselines3.common.utils import check_for_correct_spaces, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.cvae import train_cvae
@@ -426,9 +426,7 @@ class HierGAIL(PPO):
         self._train_posterior(rollout)
         # The wrapper reported a zero env reward, so the buffer holds only SB3's timeout bootstraps.
         rollout_buffer.rewards += self._learned_reward(rollout).reshape(rollout_buffer.rewards.shape)
-        with th.no_grad():
-            last_values = self.policy.predict_values(obs_as_tensor(self._last_obs, self.device))
-        rollout_buffer.compute_returns_and_advantage(last_values, self._last_episode_starts)
+        rollout_buffer.learned_returns_and_advantage()
         callback.rollout_end()
         return True
 

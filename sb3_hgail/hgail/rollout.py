@@ -6,6 +6,7 @@ from collections.abc import Generator
 from typing import Any
 
 import numpy as np
+import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
@@ -45,6 +46,15 @@ class LatentRolloutBuffer(RolloutBuffer):
         """c_{t-1} and log T(c_t | c_{t-1}, s_t) of each env, for the step that the next ``add`` stores."""
         self.previous_latents[self.pos] = previous_latents
         self.latent_log_probs[self.pos] = latent_log_probs
+
+    def compute_returns_and_advantage(self, last_values: th.Tensor, dones: np.ndarray) -> None:
+        # SB3's rollout loop calls this at a rollout's end, before HierGAIL has put the learned reward in the buffer;
+        # the returns wait for it (learned_returns_and_advantage), so GAE runs once a rollout.
+        self._bootstrap = (last_values, dones)
+
+    def learned_returns_and_advantage(self) -> None:
+        """GAE on the rewards now in the buffer, bootstrapped from the values and dones that SB3's loop passed."""
+        super().compute_returns_and_advantage(*self._bootstrap)
 
     def get(self, batch_size: int | None = None) -> Generator[RolloutBufferSamples, None, None]:
         # get() reorders PPO's arrays env by env on its first call; the latents keep row for row with them.
