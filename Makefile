@@ -274,6 +274,20 @@ benchmark-reliability: $(STAMP)
 	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr --hyperparams '{$(CHAIN_4), "learning_rate": "lin_3e-4"}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr
+	# T's labels from a slower copy of Q, on the 4-step chain (seeds 3, 1, 0) and on the 16-step one (seeds 3, 1), stopped
+	# and merged; the diagnosis of the first one's seed 1.
+	for seed in 3 1 0; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.01-chain-4-beta-lr-0.1 --hyperparams '{"label_tau": 0.01, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	done
+	for seed in 3 1; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.01-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.01, "transition_horizon": 16, "beta_lr": 0.1}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.01-chain-4-beta-lr-0.1
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.01-chain-16-beta-lr-0.1
+	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.01-chain-4-beta-lr-0.1-hgail-seed1.zip \
+	  --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.01-chain-4-beta-lr-0.1-hgail-seed1.json
 	for seed in 0 1 2 3; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed$$seed.zip \
 	    --env MountainToyCar-v1 --episodes 100 \
@@ -314,6 +328,14 @@ benchmark-reliability: $(STAMP)
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-3 --hyperparams '{$(CHAIN_4)}'
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
 	  --hyperparams '{$(SETTING), $(LEAN_T)}'
+	# After the overhead cuts (LeanAdam, the draw, the wrapper's records, GAE once), pair after pair in one hour; the
+	# -lean-t-repeat-4 and -repeat-5 pairs and the discrete car's -repeat-4 are the same commands run at commit 6ed5a10.
+	for tag in lean-t-less-overhead lean-t-less-overhead-repeat-2 lean-t-less-overhead-repeat-3; do \
+	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \
+	    --hyperparams '{$(SETTING), $(LEAN_T)}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-less-overhead --hyperparams '{$(CHAIN_4)}'
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  demos/experts/MountainToyCarFullState-v1-dqn.zip \
