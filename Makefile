@@ -274,17 +274,19 @@ benchmark-reliability: $(STAMP)
 	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr --hyperparams '{$(CHAIN_4), "learning_rate": "lin_3e-4"}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr
-	# T's labels from a slower copy of Q, on the 4-step chain (seeds 3, 1, 0) and on the 16-step one (seeds 3, 1), stopped
-	# and merged; the diagnosis of the first one's seed 1.
-	for seed in 3 1 0; do \
+	# T's labels from slower copies of Q, on the 4-step chain (label_tau 0.01 and 0.02, seeds 3, 1, 0) and on the 16-step
+	# one (0.01, seeds 3, 1), stopped and merged; the diagnosis of the first one's seed 1.
+	for tau in 0.01 0.02; do for seed in 3 1 0; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.01-chain-4-beta-lr-0.1 --hyperparams '{"label_tau": 0.01, "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
-	done
+	    --tag=-300k-label-tau-$$tau-chain-4-beta-lr-0.1 \
+	    --hyperparams '{"label_tau": '$$tau', "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	done; done
 	for seed in 3 1; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-label-tau-0.01-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.01, "transition_horizon": 16, "beta_lr": 0.1}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.01-chain-4-beta-lr-0.1
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.02-chain-4-beta-lr-0.1
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.01-chain-16-beta-lr-0.1
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.01-chain-4-beta-lr-0.1-hgail-seed1.zip \
 	  --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.01-chain-4-beta-lr-0.1-hgail-seed1.json

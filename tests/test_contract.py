@@ -185,6 +185,7 @@ BAD_HYPERPARAMETERS = [
     ("critic_warmup_steps", -1, "an integer >= 0"),
     ("label_tau", 0.0, "a finite number > 0 and <= 1"),
     ("label_tau", 1.5, "a finite number > 0 and <= 1"),
+    ("transition_chain_coef", -0.5, "a finite number >= 0"),
 ]
 
 

@@ -71,6 +71,8 @@ def test_reward_replaces_env_reward(toy_car_demos):
     model = tiny_model(demos=toy_car_demos)
     learned, learned_reward = [], model._learned_reward
     model._learned_reward = lambda rollout: learned.append(learned_reward(rollout)) or learned[-1]
+    values, predict_values = [], model.policy.predict_values  # SB3 calls it on the state after the rollout's last
+    model.policy.predict_values = lambda obs: values.append(predict_values(obs)) or values[-1]
     model.learn(64)  # one rollout, no episode ends: no timeout bootstrap in the buffer
     buffer = model.rollout_buffer
     assert not np.allclose(buffer.rewards, -1.0), "the env reward (-1 a step) must not reach PPO"
@@ -79,6 +81,8 @@ def test_reward_replaces_env_reward(toy_car_demos):
     r, v, a = buffer.rewards[:, 0], buffer.values[:, 0], buffer.advantages[:, 0]
     expected = r[:-1] + model.gamma * v[1:] - v[:-1] + model.gamma * model.gae_lambda * a[1:]
     np.testing.assert_allclose(a[:-1], expected, rtol=1e-4, atol=1e-5)
+    last = r[-1] + model.gamma * values[-1][0].item() - v[-1]  # bootstrapped from the value after the rollout
+    assert a[-1] == pytest.approx(last, rel=1e-4, abs=1e-5)
 
 
 LOGGED_KEYS = [
@@ -163,6 +167,9 @@ def test_the_previous_latent_that_t_reads_is_the_draw_or_t_s_mean(carry_mean, ex
         latents.append(obs[0, -1])
         # The step was taken with the latent before it, drawn 11 above what T read then.
         assert infos[0]["previous_latent"][0] == latents[-2] - 11
+        # step_latents, which the rollout buffer reads, says the same as the infos.
+        previous, log_probs = env.step_latents
+        assert previous[0, 0] == infos[0]["previous_latent"][0] and log_probs[0] == infos[0]["latent_log_prob"]
     np.testing.assert_array_equal(latents, expected)
 
 

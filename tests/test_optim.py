@@ -38,15 +38,40 @@ def test_lean_adam_gives_torch_adam_s_parameters_and_state_to_the_bit():
     assert lean_state[4]["step"].item() < lean_state[0]["step"].item()  # the bias skipped its gradient-free steps
 
 
-def test_lean_adam_s_state_loads_into_torch_adam_and_back():
-    params, lean = _train(lambda p: LeanAdam(p, lr=1e-2), steps=20)
-    state = copy.deepcopy(lean.state_dict())
-    plain = th.optim.Adam([nn.Parameter(p.detach().clone()) for p in params], lr=1e-2, foreach=True)
-    plain.load_state_dict(state)
-    again = LeanAdam([nn.Parameter(p.detach().clone()) for p in params], lr=1e-2)
-    again.load_state_dict(plain.state_dict())
-    for a, b in zip(again.state_dict()["state"].values(), state["state"].values(), strict=True):
-        assert all(th.equal(a[name], b[name]) for name in ("step", "exp_avg", "exp_avg_sq"))
+def _continue(optimizer_class, params, state, steps=30, **kwargs):
+    """Copies of ``params`` trained ``steps`` more from ``state`` by a fresh ``optimizer_class``."""
+    params = [nn.Parameter(p.detach().clone()) for p in params]
+    optimizer = optimizer_class(params, lr=1e-2, **kwargs)
+    optimizer.load_state_dict(copy.deepcopy(state))
+    data = th.Generator().manual_seed(2)
+    for _ in range(steps):
+        optimizer.zero_grad()
+        sum((p * th.randn(p.shape, generator=data)).sum() ** 2 for p in params).backward()
+        optimizer.step()
+    return params
+
+
+@pytest.mark.parametrize("first, then", [(th.optim.Adam, LeanAdam), (LeanAdam, th.optim.Adam)])
+def test_a_saved_state_carries_on_the_same_in_either_optimiser(first, then):
+    """Adam's state (a zip saved before LeanAdam) goes on in LeanAdam as in Adam, and LeanAdam's in Adam."""
+    kwargs = {"foreach": True} if first is th.optim.Adam else {}
+    params, optimizer = _train(lambda p: first(p, lr=1e-2, **kwargs), steps=20)
+    state = optimizer.state_dict()
+    expected = _continue(th.optim.Adam, params, state, foreach=True)
+    for a, b in zip(_continue(then, params, state, **({"foreach": True} if then is th.optim.Adam else {})), expected):
+        assert th.equal(a, b)
+
+
+def test_a_copied_lean_adam_steps_as_the_original():
+    params, optimizer = _train(lambda p: LeanAdam(p, lr=1e-2), steps=5)
+    copied = copy.deepcopy({"params": params, "optimizer": optimizer})
+    for group, each in ((params, optimizer), (copied["params"], copied["optimizer"])):
+        each.zero_grad()
+        (sum((p**2).sum() for p in group)).backward()
+    optimizer.step()
+    copied["optimizer"].step()
+    for a, b in zip(params, copied["params"], strict=True):
+        assert th.equal(a, b)
 
 
 @pytest.mark.parametrize("options", [{"amsgrad": True}, {"weight_decay": 0.1}, {"maximize": True}])

@@ -5,7 +5,9 @@ from __future__ import annotations
 import torch as th
 
 # Options of torch's Adam that LeanAdam leaves at their defaults (False, or 0 for weight_decay).
-UNSUPPORTED = ("amsgrad", "maximize", "capturable", "differentiable", "fused", "weight_decay", "decoupled_weight_decay")
+UNSUPPORTED_OPTIONS = (
+    "amsgrad", "maximize", "capturable", "differentiable", "fused", "weight_decay", "decoupled_weight_decay",
+)  # fmt: skip
 
 
 class LeanAdam(th.optim.Adam):
@@ -14,11 +16,15 @@ class LeanAdam(th.optim.Adam):
     so gives the same parameters to the bit, without the work around them (regrouping the tensors by device, checks of
     options, a fresh step-count tensor) that on networks of a few thousand weights costs more than the update; D, Q
     and T take thousands of steps a run. Its state is Adam's, so optimisers saved by either load into the other.
-    Plain Adam only: its step refuses the options in :data:`UNSUPPORTED` and complex parameters.
+    Plain Adam only: its step refuses the options in :data:`UNSUPPORTED_OPTIONS` and complex parameters.
     """
 
     def __init__(self, params, lr: float):
         super().__init__(params, lr=lr, foreach=True)
+        self._one = th.tensor(1.0)
+
+    def __setstate__(self, state: dict) -> None:
+        super().__setstate__(state)  # a copy or an unpickled one: torch keeps only the defaults, state and groups
         self._one = th.tensor(1.0)
 
     @th.no_grad()
@@ -28,7 +34,7 @@ class LeanAdam(th.optim.Adam):
             with th.enable_grad():
                 loss = closure()
         for group in self.param_groups:
-            set_options = [option for option in UNSUPPORTED if group.get(option)]
+            set_options = [option for option in UNSUPPORTED_OPTIONS if group.get(option)]
             if set_options or isinstance(group["lr"], th.Tensor):
                 raise ValueError(
                     f"LeanAdam is plain Adam with a float lr; this parameter group sets {set_options or ['a tensor lr']}: "

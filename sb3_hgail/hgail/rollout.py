@@ -40,6 +40,7 @@ class LatentRolloutBuffer(RolloutBuffer):
     def reset(self) -> None:
         self.previous_latents = np.zeros((self.buffer_size, self.n_envs, self.latent_dim), dtype=np.float32)
         self.latent_log_probs = np.zeros((self.buffer_size, self.n_envs), dtype=np.float32)
+        self._bootstrap: tuple[th.Tensor, np.ndarray] | None = None
         super().reset()
 
     def add_latents(self, previous_latents: np.ndarray, latent_log_probs: np.ndarray) -> None:
@@ -48,12 +49,17 @@ class LatentRolloutBuffer(RolloutBuffer):
         self.latent_log_probs[self.pos] = latent_log_probs
 
     def compute_returns_and_advantage(self, last_values: th.Tensor, dones: np.ndarray) -> None:
-        # SB3's rollout loop calls this at a rollout's end, before HierGAIL has put the learned reward in the buffer;
-        # the returns wait for it (learned_returns_and_advantage), so GAE runs once a rollout.
+        """
+        Keep the last values and dones only: SB3's rollout loop calls this at a rollout's end, before HierGAIL has put
+        the learned reward in the buffer, so the returns and advantages wait for :meth:`learned_returns_and_advantage`
+        and GAE runs once a rollout.
+        """
         self._bootstrap = (last_values, dones)
 
     def learned_returns_and_advantage(self) -> None:
         """GAE on the rewards now in the buffer, bootstrapped from the values and dones that SB3's loop passed."""
+        if self._bootstrap is None:
+            raise RuntimeError("no rollout has ended since the buffer was reset: compute_returns_and_advantage comes first")
         super().compute_returns_and_advantage(*self._bootstrap)
 
     def get(self, batch_size: int | None = None) -> Generator[RolloutBufferSamples, None, None]:

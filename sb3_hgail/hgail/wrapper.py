@@ -50,7 +50,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     The info of a step also tells of the latent c_t that the step was taken with: ``info["previous_latent"]`` is the
     c_{t-1} that T read (a fresh c_{-1} at an episode's first step) and ``info["latent_log_prob"]`` is
     log T(c_t | c_{t-1}, s_t) as T was when it drew c_t, which HierGAIL scores the importance weight of eq. (3) with;
-    ``step_latents`` holds the two for all envs, as arrays.
+    after each step, ``step_latents`` holds the two for all envs, as arrays.
 
     :param venv: the vectorized env (``VecNormalize`` goes inside this wrapper, so the latent is never normalised)
     :param latent_dim: size of the sub-task latent
