@@ -54,11 +54,11 @@ def _continue(optimizer_class, params, state, steps=30, **kwargs):
 @pytest.mark.parametrize("first, then", [(th.optim.Adam, LeanAdam), (LeanAdam, th.optim.Adam)])
 def test_a_saved_state_carries_on_the_same_in_either_optimiser(first, then):
     """Adam's state (a zip saved before LeanAdam) goes on in LeanAdam as in Adam, and LeanAdam's in Adam."""
-    kwargs = {"foreach": True} if first is th.optim.Adam else {}
-    params, optimizer = _train(lambda p: first(p, lr=1e-2, **kwargs), steps=20)
+    foreach = lambda optimizer_class: {"foreach": True} if optimizer_class is th.optim.Adam else {}  # noqa: E731
+    params, optimizer = _train(lambda p: first(p, lr=1e-2, **foreach(first)), steps=20)
     state = optimizer.state_dict()
     expected = _continue(th.optim.Adam, params, state, foreach=True)
-    for a, b in zip(_continue(then, params, state, **({"foreach": True} if then is th.optim.Adam else {})), expected):
+    for a, b in zip(_continue(then, params, state, **foreach(then)), expected, strict=True):
         assert th.equal(a, b)
 
 
