@@ -165,8 +165,8 @@ def test_cvae_pretraining_encodes_the_sub_task_in_the_latent(toy_car_demos):
     """Q (encoder) and the policy (decoder) fitted to demonstrations: the loss falls and c separates the two pushes."""
     from stable_baselines3.common.policies import ActorCriticPolicy
 
-    from sb3_hgail.common.cvae import train_cvae
     from sb3_hgail.common.expert import expert_data
+    from sb3_hgail.hgail.cvae import train_cvae
 
     th.manual_seed(0)
     expert = expert_data(toy_car_demos, "MountainToyCar-v1", spaces.Box(-1.2, 0.6, (1,)), DISCRETE)

@@ -27,11 +27,11 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 from stable_baselines3.common.utils import check_for_correct_spaces, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 
-from sb3_hgail.common.cvae import train_cvae
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
 from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.common.optim import LeanAdam
 from sb3_hgail.common.validation import Range, check_choice, check_hyperparameters, check_layer_sizes
+from sb3_hgail.hgail.cvae import train_cvae
 from sb3_hgail.hgail.losses import (
     DISC_REWARDS,
     TransitionStats,
