@@ -331,8 +331,9 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
 	  --hyperparams '{$(SETTING), $(LEAN_T)}'
 	# After the overhead cuts (LeanAdam, the draw, the wrapper's records, GAE once), pair after pair in one hour; the
-	# -lean-t-repeat-4 and -repeat-5 pairs and the discrete car's -repeat-4 are the same commands run at commit 6ed5a10.
-	for tag in lean-t-less-overhead lean-t-less-overhead-repeat-2 lean-t-less-overhead-repeat-3; do \
+	# -lean-t-repeat-4, -5 and -6 pairs and the discrete car's -repeat-4 are the same commands run at commit 6ed5a10.
+	for tag in lean-t-less-overhead lean-t-less-overhead-repeat-2 lean-t-less-overhead-repeat-3 \
+	    lean-t-less-overhead-repeat-4; do \
 	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \
 	    --hyperparams '{$(SETTING), $(LEAN_T)}' || exit 1; \
 	done
