@@ -230,7 +230,9 @@ def train_with_checkpoints(
 
     folder.mkdir(parents=True, exist_ok=True)
     progress_path, model_path = folder / "progress.json", folder / "model.zip"
-    progress = json.loads(progress_path.read_text()) if progress_path.is_file() else {"timesteps": 0, "train_seconds": 0.0}
+    fresh = {"timesteps": 0, "train_seconds": 0.0, "train_cpu_seconds": 0.0}
+    progress = json.loads(progress_path.read_text()) if progress_path.is_file() else fresh
+    progress.setdefault("train_cpu_seconds", None)  # unknown: a checkpoint from before the CPU time was kept
     parts = progress.setdefault("parts", [])
     part = {"monitor_dir": f"monitor-{len(parts)}", "from_timesteps": progress["timesteps"]}
     env, hyperparameters = make_task(task, seed, overrides, str(folder / part["monitor_dir"]), method)
@@ -251,10 +253,12 @@ def train_with_checkpoints(
     # GAIL moves in whole rounds: it stops at the last whole round of the budget, as one call would.
     step = getattr(model, "steps_per_round", 1)
     while progress["timesteps"] < timesteps // step * step:
-        start = time.perf_counter()
+        start, cpu_start = time.perf_counter(), time.process_time()
         chunk = max(step, min(every, timesteps - progress["timesteps"]) // step * step)
         model.learn(chunk, reset_num_timesteps=model.num_timesteps == 0)
         progress["train_seconds"] += time.perf_counter() - start
+        if progress["train_cpu_seconds"] is not None:
+            progress["train_cpu_seconds"] += time.process_time() - cpu_start
         progress["timesteps"] = part["until_timesteps"] = int(model.num_timesteps)
         # HierGAIL reads its demonstrations again from their source on resume, so a checkpoint need not copy them.
         model.save(model_path, **({"exclude": ["expert"]} if method == "hgail" else {}))
@@ -292,11 +296,12 @@ def run(
                 method, task, seed, timesteps, overrides, *checkpoint
             )
             train_seconds, monitor_dir, parts = progress["train_seconds"], str(checkpoint[0]), progress["parts"]
+            cpu_seconds = progress["train_cpu_seconds"]
         else:
             env, hyperparameters = make_task(task, seed, overrides, monitor_dir, method)
-            start = time.perf_counter()
+            start, cpu_start = time.perf_counter(), time.process_time()
             model = train_method(method, task, env, seed, timesteps, dict(hyperparameters), log_dir=monitor_dir)
-            train_seconds, parts = time.perf_counter() - start, None
+            train_seconds, cpu_seconds, parts = time.perf_counter() - start, time.process_time() - cpu_start, None
         saved = method == "hgail" and model_path is not None
         if saved:
             model.save(model_path)
@@ -314,6 +319,8 @@ def run(
             k: repr(v) if not isinstance(v, int | float | str | bool) else v for k, v in hyperparameters.items()
         },
         "train_seconds": train_seconds,
+        # CPU time of this process: what a share of the machine taken by others (a VM's steal time) leaves out
+        "train_cpu_seconds": cpu_seconds,
         "steps_per_second": timesteps / train_seconds,
         "peak_memory_mb": peak_memory_mb,
         **evaluate(model, task, n_eval, seed=10_000 + seed),
@@ -390,10 +397,15 @@ def summarize(runs: list[dict[str, Any]], expert: dict[str, Any] | None = None) 
             for key in ("threshold_accuracy", "cluster_accuracy", "nmi", "switches_per_episode"):
                 if key in mine[0]["subtasks"]:
                     summary[method][f"subtask_{key}_mean"] = float(np.mean([r["subtasks"][key] for r in mine]))
+        if all(r.get("train_cpu_seconds") is not None for r in mine):
+            summary[method]["train_cpu_seconds_mean"] = float(np.mean([r["train_cpu_seconds"] for r in mine]))
     for method in ("hgail", "gail"):
         if method in summary and "ppo" in summary:
             ratio = summary[method]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
             summary[f"{method}_over_ppo_time_ratio"] = ratio
+            if "train_cpu_seconds_mean" in summary[method] and "train_cpu_seconds_mean" in summary["ppo"]:
+                cpu = summary[method]["train_cpu_seconds_mean"] / summary["ppo"]["train_cpu_seconds_mean"]
+                summary[f"{method}_over_ppo_cpu_time_ratio"] = cpu
     return summary
 
 

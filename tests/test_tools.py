@@ -59,9 +59,14 @@ def test_benchmark_writes_results_with_provenance(tmp_path):
         assert run["seed"] == 0 and 0.0 <= run["success_rate"] <= 1.0 and run["peak_memory_mb"] > 0
         assert run["return_mean"] == pytest.approx(-run["length_mean"]), "the env's own return, -1 a step"
         assert len(run["curve"]["timesteps"]) == len(run["curve"]["return_mean"]) == 25
+        # the process's CPU time while it trained: on one torch thread, within the wall-clock time (and timer slack)
+        assert 0 < run["train_cpu_seconds"] <= run["train_seconds"] + 0.05
     summary = report["summary"]
     assert summary["hgail_over_ppo_time_ratio"] == pytest.approx(
         summary["hgail"]["train_seconds_mean"] / summary["ppo"]["train_seconds_mean"]
+    )
+    assert summary["hgail_over_ppo_cpu_time_ratio"] == pytest.approx(
+        summary["hgail"]["train_cpu_seconds_mean"] / summary["ppo"]["train_cpu_seconds_mean"]
     )
     hgail = next(r for r in report["runs"] if r["method"] == "hgail")
     assert HierGAIL.load(hgail["model"]).num_timesteps == 64
