@@ -330,7 +330,7 @@ benchmark-reliability: $(STAMP)
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-3 --hyperparams '{$(CHAIN_4)}'
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
 	  --hyperparams '{$(SETTING), $(LEAN_T)}'
-	# After the overhead cuts (LeanAdam, the draw, the wrapper's records, GAE once), pair after pair in one hour; the
+	# After the overhead cuts (LeanAdam, the draw, the wrapper's records, GAE once), pair after pair in three sittings; the
 	# -lean-t-repeat-4, -5 and -6 pairs and the discrete car's -repeat-4 are the same commands run at commit 6ed5a10.
 	for tag in lean-t-less-overhead $(foreach n,2 3 4 5 6 7,lean-t-less-overhead-repeat-$(n)); do \
 	  $(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$$tag \

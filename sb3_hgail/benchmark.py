@@ -319,7 +319,7 @@ def run(
             k: repr(v) if not isinstance(v, int | float | str | bool) else v for k, v in hyperparameters.items()
         },
         "train_seconds": train_seconds,
-        # CPU time of this process: what a share of the machine taken by others (a VM's steal time) leaves out
+        # CPU time of this process, beside the wall-clock time: it leaves out the time spent waiting off the CPU
         "train_cpu_seconds": cpu_seconds,
         "steps_per_second": timesteps / train_seconds,
         "peak_memory_mb": peak_memory_mb,

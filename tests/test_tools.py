@@ -300,6 +300,20 @@ def test_phase_scores_match_clusters_to_phases():
     assert scores["cluster_accuracy"] == pytest.approx(4 / 9) and scores["switches_per_episode"] == 8.0
 
 
+def test_a_run_resumed_from_a_checkpoint_without_cpu_time_records_none(tmp_path):
+    """A progress.json written before the CPU time was kept: the run's CPU time is unknown, not its second part's."""
+    from sb3_hgail.benchmark import train_with_checkpoints
+
+    overrides = {**TINY, "n_envs": 1}
+    folder = tmp_path / "checkpoints" / "MountainToyCar-v1-ppo-seed0"
+    train_with_checkpoints("ppo", "MountainToyCar-v1", 0, 64, overrides, folder, every=64)
+    progress = json.loads((folder / "progress.json").read_text())
+    del progress["train_cpu_seconds"]
+    (folder / "progress.json").write_text(json.dumps(progress))
+    *_, progress = train_with_checkpoints("ppo", "MountainToyCar-v1", 0, 128, overrides, folder, every=64)
+    assert progress["timesteps"] == 128 and progress["train_cpu_seconds"] is None
+
+
 @pytest.mark.parametrize("method", ["hgail", "ppo", "gail"])
 def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_path):
     from sb3_hgail.benchmark import train_with_checkpoints
@@ -317,6 +331,7 @@ def test_a_checkpointed_run_resumes_where_the_last_process_stopped(method, tmp_p
     assert [(p["from_timesteps"], p["until_timesteps"]) for p in progress["parts"]] == [(0, 64), (64, 128)]
     unit = json.loads((tmp_path / "runs" / f"MountainToyCar-v1-{method}-seed0.json").read_text())
     assert unit["timesteps"] == 128 and unit["train_seconds"] == pytest.approx(progress["train_seconds"])
+    assert 0 < unit["train_cpu_seconds"] == pytest.approx(progress["train_cpu_seconds"])  # both processes' CPU time
     if method != "gail":  # imitation's GAIL logs to its own files
         steps = unit["training_log"]["timesteps"]
         assert steps[-1] == 128 and min(steps) <= 64 < max(steps) and np.all(np.diff(steps) > 0), "both, in order"
