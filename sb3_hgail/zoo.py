@@ -31,7 +31,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecEnv
 
 import sb3_hgail  # noqa: F401  (registers the compound-task envs, so --gym-packages is not needed)
-from sb3_hgail.common.config import DEFAULT_CONFIG
+from sb3_hgail.common.config import DEFAULT_CONFIG, zoo_schedules
 from sb3_hgail.hgail import HierGAIL, LatentSlotVecEnv
 
 ALGO_NAME = "hgail"
@@ -108,6 +108,11 @@ class LatentExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
         if eval_env and is_latent_algo(self.algo):
             env = LatentSlotVecEnv(env)
         return env
+
+    @staticmethod
+    def _preprocess_schedules(hyperparams: dict[str, Any]) -> dict[str, Any]:
+        # rl-zoo3 reads "lin_<start>" for learning_rate and the clip ranges; zoo_schedules then reads HierGAIL's mi_coef.
+        return zoo_schedules(rl_zoo3.exp_manager.ExperimentManager._preprocess_schedules(hyperparams))
 
     def hyperparameters_optimization(self) -> None:
         """

@@ -20,6 +20,7 @@ from stable_baselines3.common.callbacks import EvalCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.logger import Logger
+from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import VecNormalize, sync_envs_normalization
 from test_hgail import tiny_model
 from torch import nn
@@ -494,6 +495,28 @@ def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos)
     assert (model._learned_reward(rollout) - 0.5 * w * log_q > 0).all() and (reward_d < 0).any()
     with pytest.raises(ValueError, match="disc_reward='log'"):
         tiny_model(demos=toy_car_demos, disc_reward="log")
+    # lambda_1 annealed, a schedule of progress_remaining: at each point, the reward of that lambda_1 as a constant.
+    model.disc_reward = "logit"
+    model.mi_coef = LinearSchedule(0.5, 0.0, 1.0)
+    for progress, lambda_1 in ((1.0, 0.5), (0.5, 0.25), (0.0, 0.0)):
+        model._current_progress_remaining = progress
+        np.testing.assert_allclose(model._learned_reward(rollout), reward_d + lambda_1 * w * log_q, rtol=1e-5, atol=1e-6)
+        assert model.logger.name_to_value["train/mi_coef"] == pytest.approx(lambda_1)
+
+
+def test_an_annealed_mi_coef_falls_in_training_is_checked_by_its_values_and_is_saved(toy_car_demos, tmp_path):
+    model = tiny_model(demos=toy_car_demos, mi_coef=LinearSchedule(0.2, 0.0, 1.0)).learn(256)
+    progress = model._current_progress_remaining
+    assert progress < 1 and model.current_mi_coef() == pytest.approx(0.2 * progress)
+    model.save(tmp_path / "annealed.zip")
+    loaded = HierGAIL.load(tmp_path / "annealed.zip")
+    assert [loaded.mi_coef(p) for p in (1.0, 0.5, 0.0)] == pytest.approx([0.2, 0.1, 0.0])
+    with pytest.raises(ValueError, match=r"mi_coef must be a finite number >= 0 at every point of training, got -0.1 at"):
+        tiny_model(demos=toy_car_demos, mi_coef=lambda progress: 0.1 - 0.2 * (progress < 1))
+    with pytest.raises(ValueError, match=r"mi_coef is a schedule that fails at progress_remaining=0.5"):
+        tiny_model(demos=toy_car_demos, mi_coef=lambda progress: 0.1 / (progress - 0.5))
+    with pytest.raises(ValueError, match=r"mi_coef must be a finite number >= 0, got 'lin_0.1'"):
+        tiny_model(demos=toy_car_demos, mi_coef="lin_0.1")
 
 
 # The update steps of HierGAIL itself, on fixed batches.

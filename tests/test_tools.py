@@ -40,6 +40,8 @@ def test_benchmark_reads_rl_zoo_s_linear_schedules():
     schedule = hyperparameters["learning_rate"]
     assert [schedule(p) for p in (1.0, 0.5, 0.0)] == pytest.approx([3e-4, 1.5e-4, 0.0])
     assert hyperparameters["clip_range"] == 0.2
+    _, hyperparameters = make_task("MountainToyCar-v1", 0, {"mi_coef": "lin_0.1"})
+    assert [hyperparameters["mi_coef"](p) for p in (1.0, 0.5, 0.0)] == pytest.approx([0.1, 0.05, 0.0])
     with pytest.raises(ValueError, match="learning_rate='lin_fast' is not a linear schedule"):
         make_task("MountainToyCar-v1", 0, {"learning_rate": "lin_fast"})
 

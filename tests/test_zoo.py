@@ -129,6 +129,13 @@ def test_the_mujoco_entries_take_the_bundled_demonstrations_and_the_docs_say_whi
         assert ("bundled" in row) == shipped and ("none ship yet" in row) == (not shipped), row
 
 
+def test_the_zoo_reads_an_annealed_mi_coef_as_its_learning_rate_schedules():
+    hyperparams = LatentExperimentManager._preprocess_schedules({"mi_coef": "lin_0.1", "learning_rate": "lin_3e-4"})
+    assert [hyperparams["mi_coef"](p) for p in (1.0, 0.5, 0.0)] == pytest.approx([0.1, 0.05, 0.0])
+    assert hyperparams["learning_rate"](0.5) == pytest.approx(1.5e-4)
+    assert LatentExperimentManager._preprocess_schedules({"mi_coef": 0.1})["mi_coef"] == 0.1
+
+
 @pytest.mark.parametrize("task", TOY_CARS)
 def test_rl_zoo_builds_hgail_from_the_toy_car_entries(tmp_path, task):
     model, saved = experiment_manager(task, tmp_path).setup_experiment()

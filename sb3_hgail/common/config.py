@@ -33,8 +33,9 @@ def task_hyperparameters(task: str, config: Path = DEFAULT_CONFIG) -> dict[str, 
     return hyperparameters
 
 
-# rl-zoo's linear schedules, written "lin_<start>", for the keys its ExperimentManager reads them for.
-SCHEDULE_KEYS = ("learning_rate", "clip_range", "clip_range_vf")
+# rl-zoo's linear schedules, written "lin_<start>", for the keys its ExperimentManager reads them for, and HierGAIL's
+# mi_coef (lambda_1), which takes a schedule as learning_rate does.
+SCHEDULE_KEYS = ("learning_rate", "clip_range", "clip_range_vf", "mi_coef")
 
 
 def zoo_schedules(hyperparameters: dict[str, Any]) -> dict[str, Any]:

@@ -61,6 +61,23 @@ def check_hyperparameters(values: dict[str, Any], ranges: dict[str, Range]) -> N
         check_range(name, values[name], accepted)
 
 
+def check_schedule(name: str, schedule: Any, accepted: Range, points: tuple[float, ...] = (1.0, 0.5, 0.0)) -> None:
+    """
+    A schedule of SB3's ``progress_remaining`` (1 at the start of training, 0 at the end): its values at ``points``
+    must lie in ``accepted``, else a ValueError names ``name``, the point and what it accepts.
+    """
+    for progress in points:
+        try:
+            value = schedule(progress)
+        except Exception as error:
+            raise ValueError(f"{name} is a schedule that fails at progress_remaining={progress:g}: {error!r}") from error
+        if not accepted.accepts(value):
+            raise ValueError(
+                f"{name} must be {accepted.describe()} at every point of training, "
+                f"got {value!r} at progress_remaining={progress:g}"
+            )
+
+
 def check_layer_sizes(name: str, sizes: Any) -> None:
     """Hidden layer sizes: a list (or tuple) of integers >= 1, possibly empty (a linear map)."""
     layer = Range(1, integer=True)

@@ -30,7 +30,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
 from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.common.optim import LeanAdam
-from sb3_hgail.common.validation import Range, check_choice, check_hyperparameters, check_layer_sizes
+from sb3_hgail.common.validation import Range, check_choice, check_hyperparameters, check_layer_sizes, check_schedule
 from sb3_hgail.hgail.cvae import train_cvae
 from sb3_hgail.hgail.losses import (
     DISC_REWARDS,
@@ -93,6 +93,10 @@ HYPERPARAMETER_RANGES = {
 }
 
 
+# The hyperparameters that may also be a schedule of progress_remaining, as PPO's learning_rate may.
+SCHEDULES = ("mi_coef",)
+
+
 PRETRAIN_DRIFT_WARNING = (
     "pre-training under a VecNormalize that updates its observation statistics: they move towards the agent's "
     "states as it trains, and so the pre-trained policy's inputs move under it, which can undo the pre-training "
@@ -121,7 +125,9 @@ class HierGAIL(PPO):
     :param latent_dim: size of the sub-task latent c_t (the paper: 1 for the toy cars, 4 for Fetch)
     :param initial_latent: distribution of c_{-1} at episode start, ``"uniform"`` on [-1, 1]^d (the paper), ``"normal"``,
         or ``"zero"``, where deterministic acting starts
-    :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward
+    :param mi_coef: lambda_1 of eq. (4), the weight of the mutual-information reward: a number, or a schedule of
+        SB3's ``progress_remaining`` (1 at the start of training, 0 at the end) as PPO's ``learning_rate`` takes,
+        to anneal it (rl-zoo's ``"lin_0.1"`` in the benchmark's and the zoo's configs)
     :param kl_limit: I_c of eq. (6) per latent dimension: the bound on E[KL(T || r)] (the information bottleneck)
         is ``kl_limit * latent_dim``, since the KL of a diagonal Gaussian sums over dimensions
     :param beta_init: initial value of the dual variable beta
@@ -229,8 +235,12 @@ class HierGAIL(PPO):
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
-        # All arguments are in locals() here, before anything else is defined.
-        check_hyperparameters(locals(), HYPERPARAMETER_RANGES)
+        # All arguments are in locals() here, before anything else is defined; a schedule is checked by its values.
+        arguments = dict(locals())
+        scheduled = [name for name in SCHEDULES if callable(arguments[name])]
+        check_hyperparameters(arguments, {k: v for k, v in HYPERPARAMETER_RANGES.items() if k not in scheduled})
+        for name in scheduled:
+            check_schedule(name, arguments[name], HYPERPARAMETER_RANGES[name])
         if aux_net_arch is not None:
             check_layer_sizes("aux_net_arch", aux_net_arch)
         self.latent_dim = int(latent_dim)
@@ -530,11 +540,17 @@ class HierGAIL(PPO):
         states, actions, latents = rollout["states"], rollout["actions"], rollout["latents"]
         reward_d = discriminator_reward(self.discriminator(states, actions), self.disc_reward)
         reward_mi = rollout["weights"] * self.posterior(states, actions).log_prob(latents)
-        reward = reward_d + self.mi_coef * reward_mi
+        lambda_1 = self.current_mi_coef()
+        reward = reward_d + lambda_1 * reward_mi
+        self.logger.record("train/mi_coef", lambda_1)
         self.logger.record("rollout/learned_reward_mean", reward.mean().item())
         self.logger.record("rollout/disc_reward_mean", reward_d.mean().item())
         self.logger.record("rollout/mi_reward_mean", reward_mi.mean().item())
         return reward.cpu().numpy()
+
+    def current_mi_coef(self) -> float:
+        """lambda_1 at this point of training: ``mi_coef``, or its schedule at the current ``progress_remaining``."""
+        return float(self.mi_coef(self._current_progress_remaining)) if callable(self.mi_coef) else self.mi_coef
 
     # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.
 
