@@ -3,6 +3,7 @@ The SB3 contract and the inputs HierGAIL refuses (predict, EvalCallback with Vec
 demonstrations outside the spaces), and the algorithm's own update steps checked against hand-worked values.
 """
 
+import copy
 import logging
 import math
 import re
@@ -502,6 +503,28 @@ def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos)
         model._current_progress_remaining = progress
         np.testing.assert_allclose(model._learned_reward(rollout), reward_d + lambda_1 * w * log_q, rtol=1e-5, atol=1e-6)
         assert model.logger.name_to_value["train/mi_coef"] == pytest.approx(lambda_1)
+
+
+def test_the_learned_reward_normalised_by_its_running_std_keeps_its_sign_and_is_saved(toy_car_demos, tmp_path):
+    model = tiny_model(demos=toy_car_demos, normalize_learned_reward=True).learn(256)
+    raw = tiny_model(demos=toy_car_demos).learn(256)
+    rms = model.learned_reward_rms
+    assert rms is not None and raw.learned_reward_rms is None and rms.count > 256, "every learned reward counted"
+    rollout = model._rollout_data(model.rollout_buffer)
+    model.learned_reward_rms = None
+    unscaled = model._learned_reward(rollout)
+    model.learned_reward_rms = copy.deepcopy(rms)
+    scaled = model._learned_reward(rollout)
+    # Updated with this rollout first, then divided by the std of every reward so far; the mean is not taken off.
+    expected_rms = copy.deepcopy(rms)
+    expected_rms.update(unscaled)
+    np.testing.assert_allclose(scaled, unscaled / np.sqrt(expected_rms.var + 1e-8), rtol=1e-6)
+    assert np.sqrt(expected_rms.var) != pytest.approx(1.0, abs=0.05), "the scale is not one already"
+    assert (np.sign(scaled) == np.sign(unscaled)).all()
+    model.save(tmp_path / "normalised.zip")
+    loaded = HierGAIL.load(tmp_path / "normalised.zip")
+    assert loaded.learned_reward_rms.count == model.learned_reward_rms.count
+    np.testing.assert_array_equal(loaded.learned_reward_rms.var, model.learned_reward_rms.var)
 
 
 def test_an_annealed_mi_coef_falls_in_training_is_checked_by_its_values_and_is_saved(toy_car_demos, tmp_path):

@@ -22,6 +22,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import maybe_make_env
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback, EventCallback
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 from stable_baselines3.common.utils import check_for_correct_spaces, polyak_update
@@ -186,6 +187,9 @@ class HierGAIL(PPO):
         extractor with weights, shared with the critic, would train with it)
     :param label_tau: the Polyak step of the copy of Q that labels the demonstrations for T (1: Q itself, the paper);
         below 1, T's labels follow Q's updates slowly, as a SAC target network follows its critic
+    :param normalize_learned_reward: divide the learned reward by the running std of all learned rewards so far
+        (SB3's ``RunningMeanStd``, saved with the model), so that the value function's targets keep one scale while
+        D and Q move; the mean is not taken off, since the reward's sign is what makes an episode's length pay or cost
     :param kwargs: PPO's own arguments (``n_steps``, ``learning_rate``, ``ent_coef`` which is lambda_2, ...)
     """
 
@@ -232,6 +236,7 @@ class HierGAIL(PPO):
         normalize_states: bool = False,
         critic_warmup_steps: int = 0,
         label_tau: float = 1.0,
+        normalize_learned_reward: bool = False,
         _init_setup_model: bool = True,
         **kwargs: Any,
     ):
@@ -283,6 +288,7 @@ class HierGAIL(PPO):
         self.normalize_states = normalize_states
         self.critic_warmup_steps = critic_warmup_steps
         self.label_tau = label_tau
+        self.learned_reward_rms = RunningMeanStd(shape=()) if normalize_learned_reward else None
         self.pretrained = False
         self.save_demonstrations = bool(save_demonstrations)
         self.demonstrations_source = demonstrations_source(demonstrations, env_id)
@@ -546,7 +552,12 @@ class HierGAIL(PPO):
         self.logger.record("rollout/learned_reward_mean", reward.mean().item())
         self.logger.record("rollout/disc_reward_mean", reward_d.mean().item())
         self.logger.record("rollout/mi_reward_mean", reward_mi.mean().item())
-        return reward.cpu().numpy()
+        reward = reward.cpu().numpy()
+        if self.learned_reward_rms is not None:
+            self.learned_reward_rms.update(reward)
+            reward = reward / np.sqrt(self.learned_reward_rms.var + 1e-8)
+            self.logger.record("rollout/learned_reward_scale", float(np.sqrt(self.learned_reward_rms.var)))
+        return reward
 
     def current_mi_coef(self) -> float:
         """lambda_1 at this point of training: ``mi_coef``, or its schedule at the current ``progress_remaining``."""
