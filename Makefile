@@ -58,6 +58,8 @@ V1_T := "transition_steps": 5, "transition_batch_size": null, "pretrain_transiti
 SETTING := "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"
 # The discrete car's best shipped-set setting: the slow labels, T along 4 steps of its own mean chain, the faster dual step.
 CHAIN_4 := "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1
+# T reading its own mean of the step before, with the slow labels (the discrete car's probes).
+MEAN_CARRY := "previous_latent": "mean", "label_tau": 0.05
 benchmark: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost \
@@ -297,6 +299,43 @@ benchmark-reliability: $(STAMP)
 	done
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak-ppo/experts/MountainToyCarFullState-v1-ppo.zip \
 	  --out results/starts/MountainToyCar-v1-weak-ppo.json
+	# T reading its own mean with the slow labels (MEAN_CARRY): the shipped set's 10 seeds, the weaker PPO set's first 2;
+	# then on the 4- and the 16-step chain (the shipped set's seeds 1 and 3; the weaker PPO set's 0 to 4), stopped and
+	# merged; and the diagnoses of three of those seeds.
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-mean-carry-label-tau-0.05 --hyperparams '{$(MEAN_CARRY)}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-weak-ppo-mean-carry-label-tau-0.05 --hyperparams '{$(MEAN_CARRY), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	for chain in 4 16; do \
+	  for seed in 1 3; do \
+	    $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	      --tag=-300k-mean-carry-label-tau-0.05-chain-$$chain-beta-lr-0.1 \
+	      --hyperparams '{$(MEAN_CARRY), "transition_horizon": '$$chain', "beta_lr": 0.1}' || exit 1; \
+	  done; \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-mean-carry-label-tau-0.05-chain-$$chain-beta-lr-0.1 || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-weak-ppo-mean-carry-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
+	  '{$(MEAN_CARRY), "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	for run in mean-carry-label-tau-0.05-hgail-seed1 mean-carry-label-tau-0.05-hgail-seed6 mean-carry-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed3; do \
+	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$run.zip --env MountainToyCar-v1 --episodes 100 \
+	    --out results/diagnose/MountainToyCar-v1-300k-$$run.json || exit 1; \
+	done
+	# On the 4-step chain's dipping seeds, 3 and then 1, merged: lambda_1 falling linearly to 0 (seed 3 only), lambda_1
+	# at 0.2, I_c at 1 nat, and the learned reward divided by its running std.
+	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
+	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-lin-0.1 --hyperparams '{$(CHAIN_4), "mi_coef": "lin_0.1"}'
+	for seed in 3 1; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.2 --hyperparams '{$(CHAIN_4), "mi_coef": 0.2}' || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-kl-1 --hyperparams '{$(CHAIN_4), "kl_limit": 1.0}' || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-reward-norm \
+	    --hyperparams '{$(CHAIN_4), "normalize_learned_reward": true}' || exit 1; \
+	done
+	for tag in mi-lin-0.1 mi-0.2 kl-1 reward-norm; do \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-$$tag || exit 1; \
+	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json
