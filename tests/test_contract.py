@@ -505,6 +505,25 @@ def test_learned_reward_is_the_logit_of_d_plus_lambda_one_w_log_q(toy_car_demos)
         assert model.logger.name_to_value["train/mi_coef"] == pytest.approx(lambda_1)
 
 
+def test_the_mi_reward_can_read_the_labelling_copy_of_q(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos, label_tau=0.5, mi_reward_labeller=True).learn(128)
+    rollout = model._rollout_data(model.rollout_buffer)
+    with th.no_grad():  # Q_bar a step behind Q, as after an update
+        for parameter in model.posterior_target.parameters():
+            parameter.add_(0.3)
+    reward_d = model.discriminator(rollout["states"], rollout["actions"]).detach().numpy()
+
+    def mi_reward(posterior):
+        log_q = posterior(rollout["states"], rollout["actions"]).log_prob(rollout["latents"])
+        return (rollout["weights"] * log_q).detach().numpy()
+
+    by_target, by_q = mi_reward(model.posterior_target), mi_reward(model.posterior)
+    assert np.abs(by_target - by_q).max() > 0.1
+    np.testing.assert_allclose(model._learned_reward(rollout), reward_d + 0.1 * by_target, rtol=1e-5, atol=1e-6)
+    model.mi_reward_labeller = False
+    np.testing.assert_allclose(model._learned_reward(rollout), reward_d + 0.1 * by_q, rtol=1e-5, atol=1e-6)
+
+
 def test_the_learned_reward_normalised_by_its_running_std_keeps_its_sign_and_is_saved(toy_car_demos, tmp_path):
     model = tiny_model(demos=toy_car_demos, normalize_learned_reward=True).learn(256)
     raw = tiny_model(demos=toy_car_demos).learn(256)

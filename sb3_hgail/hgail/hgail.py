@@ -187,6 +187,9 @@ class HierGAIL(PPO):
         extractor with weights, shared with the critic, would train with it)
     :param label_tau: the Polyak step of the copy of Q that labels the demonstrations for T (1: Q itself, the paper);
         below 1, T's labels follow Q's updates slowly, as a SAC target network follows its critic
+    :param mi_reward_labeller: the MI reward reads the Q that labels the demonstrations for T (Q_bar, when
+        ``label_tau`` < 1) instead of Q itself, so that the policy is paid for the same reading of the latent that T
+        is fitted to (with ``label_tau`` = 1 the two are one network)
     :param normalize_learned_reward: divide the learned reward by the running std of all learned rewards so far
         (SB3's ``RunningMeanStd``, saved with the model), so that the value function's targets keep one scale while
         D and Q move; the mean is not taken off, since the reward's sign is what makes an episode's length pay or cost
@@ -236,6 +239,7 @@ class HierGAIL(PPO):
         normalize_states: bool = False,
         critic_warmup_steps: int = 0,
         label_tau: float = 1.0,
+        mi_reward_labeller: bool = False,
         normalize_learned_reward: bool = False,
         _init_setup_model: bool = True,
         **kwargs: Any,
@@ -288,6 +292,7 @@ class HierGAIL(PPO):
         self.normalize_states = normalize_states
         self.critic_warmup_steps = critic_warmup_steps
         self.label_tau = label_tau
+        self.mi_reward_labeller = bool(mi_reward_labeller)
         self.learned_reward_rms = RunningMeanStd(shape=()) if normalize_learned_reward else None
         self.pretrained = False
         self.save_demonstrations = bool(save_demonstrations)
@@ -545,7 +550,8 @@ class HierGAIL(PPO):
         """r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t), eq. (3)-(4)."""
         states, actions, latents = rollout["states"], rollout["actions"], rollout["latents"]
         reward_d = discriminator_reward(self.discriminator(states, actions), self.disc_reward)
-        reward_mi = rollout["weights"] * self.posterior(states, actions).log_prob(latents)
+        posterior = self.labeller if self.mi_reward_labeller else self.posterior
+        reward_mi = rollout["weights"] * posterior(states, actions).log_prob(latents)
         lambda_1 = self.current_mi_coef()
         reward = reward_d + lambda_1 * reward_mi
         self.logger.record("train/mi_coef", lambda_1)
