@@ -549,7 +549,7 @@ def test_the_learned_reward_normalised_by_its_running_std_keeps_its_sign_and_is_
 def test_an_annealed_mi_coef_falls_in_training_is_checked_by_its_values_and_is_saved(toy_car_demos, tmp_path):
     model = tiny_model(demos=toy_car_demos, mi_coef=LinearSchedule(0.2, 0.0, 1.0)).learn(256)
     progress = model._current_progress_remaining
-    assert progress < 1 and model.current_mi_coef() == pytest.approx(0.2 * progress)
+    assert progress < 1 and model.current("mi_coef") == pytest.approx(0.2 * progress)
     model.save(tmp_path / "annealed.zip")
     loaded = HierGAIL.load(tmp_path / "annealed.zip")
     assert [loaded.mi_coef(p) for p in (1.0, 0.5, 0.0)] == pytest.approx([0.2, 0.1, 0.0])

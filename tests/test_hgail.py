@@ -125,7 +125,7 @@ def test_latent_resets_at_episode_boundaries():
     class Counter(TaskTransitionModel):
         """c_t = c_{t-1} + 1: the latent counts the steps since the episode began."""
 
-        def draw_latents(self, previous_latents, observations, deterministic, rng):
+        def draw_latents(self, previous_latents, observations, deterministic, rng, temperature=1.0):
             return previous_latents + 1, np.zeros(len(previous_latents), dtype=np.float32), previous_latents + 1
 
     venv = DummyVecEnv([lambda: gym.make("MountainToyCar-v1", max_episode_steps=5)] * 2)
@@ -147,7 +147,7 @@ def test_latent_resets_at_episode_boundaries():
 class OffsetDraws(TaskTransitionModel):
     """T's mean is c_{t-1} + 1 and every draw lands 10 above it, so each latent tells what T read before it."""
 
-    def draw_latents(self, previous_latents, observations, deterministic, rng):
+    def draw_latents(self, previous_latents, observations, deterministic, rng, temperature=1.0):
         means = previous_latents + 1
         return means + 10, np.zeros(len(previous_latents), dtype=np.float32), means
 

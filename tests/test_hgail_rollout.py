@@ -10,8 +10,10 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv
 from test_hgail import tiny_model
+from torch.distributions import Independent, Normal
 
 import sb3_hgail.hgail.hgail as hgail_module
 from sb3_hgail import HierGAIL
@@ -121,9 +123,34 @@ def test_numpy_log_probability_of_the_drawn_latents_matches_torch():
             np.testing.assert_allclose(means, t(th.as_tensor(previous), th.as_tensor(states)).mean.numpy(), atol=1e-5)
 
 
+def test_a_latent_temperature_scales_each_draw_s_noise_and_scores_its_density():
+    t = TaskTransitionModel(2, 3, [8])
+    rng = np.random.default_rng(0)
+    previous, states = rng.standard_normal((50, 3)).astype(np.float32), rng.standard_normal((50, 2)).astype(np.float32)
+    latents, _, means = t.draw_latents(previous, states, False, np.random.default_rng(1))
+    cooled, log_probs, _ = t.draw_latents(previous, states, False, np.random.default_rng(1), temperature=0.25)
+    np.testing.assert_allclose(cooled - means, 0.25 * (latents - means), rtol=1e-4, atol=1e-6)
+    with th.no_grad():
+        dist = t(th.as_tensor(previous), th.as_tensor(states))
+        expected = Independent(Normal(dist.mean, 0.25 * dist.stddev), 1).log_prob(th.as_tensor(cooled)).numpy()
+    np.testing.assert_allclose(log_probs, expected, rtol=1e-5, atol=1e-4)
+    assert log_probs.dtype == np.float32
+
+
+def test_hgail_sets_the_wrappers_temperature_before_each_rollout(toy_car_demos):
+    model = tiny_model(demos=toy_car_demos, latent_temperature=LinearSchedule(1.0, 0.5, 1.0))
+    temperatures = []
+    draw = model.transition.draw_latents
+    model.transition.draw_latents = lambda *args: temperatures.append(args[-1]) or draw(*args)
+    model.learn(192)  # three rollouts of 64 steps, at progress_remaining 1, 2/3 and 1/3
+    assert sorted(set(temperatures), reverse=True) == pytest.approx([1.0, 1 - 0.5 / 3, 1 - 1 / 3])
+    with pytest.raises(ValueError, match="latent_temperature must be a finite number > 0"):
+        tiny_model(demos=toy_car_demos, latent_temperature=0.0)
+
+
 def counting_transition(model):
     """Make the model act with c_t = c_{t-1} + 1 and report log T = c_{t-1}, so that every row tells where it came from."""
-    model.transition.draw_latents = lambda previous, observations, deterministic, rng: (
+    model.transition.draw_latents = lambda previous, observations, deterministic, rng, temperature=1.0: (
         previous + 1,
         previous[:, 0].copy(),
         previous + 1,

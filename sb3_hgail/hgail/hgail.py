@@ -91,11 +91,12 @@ HYPERPARAMETER_RANGES = {
     "pretrain_kl_coef": NON_NEGATIVE,
     "critic_warmup_steps": COUNT,
     "label_tau": Range(0, open_low=True, high=1),
+    "latent_temperature": POSITIVE,
 }
 
 
 # The hyperparameters that may also be a schedule of progress_remaining, as PPO's learning_rate may.
-SCHEDULES = ("mi_coef",)
+SCHEDULES = ("mi_coef", "latent_temperature")
 
 
 PRETRAIN_DRIFT_WARNING = (
@@ -190,6 +191,9 @@ class HierGAIL(PPO):
     :param mi_reward_labeller: the MI reward reads the Q that labels the demonstrations for T (Q_bar, when
         ``label_tau`` < 1) instead of Q itself, so that the policy is paid for the same reading of the latent that T
         is fitted to (with ``label_tau`` = 1 the two are one network)
+    :param latent_temperature: the scale of the noise of the latents drawn in the training rollouts, c_t = mean +
+        temperature * std * noise, with its log-density recorded for w_t (1: draws from T itself, the paper; below 1,
+        training acts closer to T's mean chain, which deterministic acting follows); a number or a schedule
     :param normalize_learned_reward: divide the learned reward by the running std of all learned rewards so far
         (SB3's ``RunningMeanStd``, saved with the model), so that the value function's targets keep one scale while
         D and Q move; the mean is not taken off, since the reward's sign is what makes an episode's length pay or cost
@@ -240,6 +244,7 @@ class HierGAIL(PPO):
         critic_warmup_steps: int = 0,
         label_tau: float = 1.0,
         mi_reward_labeller: bool = False,
+        latent_temperature: float = 1.0,
         normalize_learned_reward: bool = False,
         _init_setup_model: bool = True,
         **kwargs: Any,
@@ -293,6 +298,7 @@ class HierGAIL(PPO):
         self.critic_warmup_steps = critic_warmup_steps
         self.label_tau = label_tau
         self.mi_reward_labeller = bool(mi_reward_labeller)
+        self.latent_temperature = latent_temperature
         self.learned_reward_rms = RunningMeanStd(shape=()) if normalize_learned_reward else None
         self.pretrained = False
         self.save_demonstrations = bool(save_demonstrations)
@@ -440,6 +446,8 @@ class HierGAIL(PPO):
     def collect_rollouts(
         self, env: VecEnv, callback: LatentRolloutCallback, rollout_buffer: LatentRolloutBuffer, n_rollout_steps: int
     ) -> bool:
+        self.env.temperature = self.current("latent_temperature")
+        self.logger.record("rollout/latent_temperature", self.env.temperature)
         if not super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps):
             return False
         rollout = self._rollout_data(rollout_buffer)
@@ -547,12 +555,15 @@ class HierGAIL(PPO):
 
     @th.no_grad()
     def _learned_reward(self, rollout: dict[str, th.Tensor]) -> np.ndarray:
-        """r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t), eq. (3)-(4)."""
+        """
+        r_t = r_D(s_t, a_t) + lambda_1 * w_t * log Q(c_t | s_t, a_t), eq. (3)-(4); Q_bar in place of Q with
+        ``mi_reward_labeller``, and over the running std of the learned rewards with ``normalize_learned_reward``.
+        """
         states, actions, latents = rollout["states"], rollout["actions"], rollout["latents"]
         reward_d = discriminator_reward(self.discriminator(states, actions), self.disc_reward)
         posterior = self.labeller if self.mi_reward_labeller else self.posterior
         reward_mi = rollout["weights"] * posterior(states, actions).log_prob(latents)
-        lambda_1 = self.current_mi_coef()
+        lambda_1 = self.current("mi_coef")
         reward = reward_d + lambda_1 * reward_mi
         self.logger.record("train/mi_coef", lambda_1)
         self.logger.record("rollout/learned_reward_mean", reward.mean().item())
@@ -565,9 +576,11 @@ class HierGAIL(PPO):
             self.logger.record("rollout/learned_reward_scale", float(np.sqrt(self.learned_reward_rms.var)))
         return reward
 
-    def current_mi_coef(self) -> float:
-        """lambda_1 at this point of training: ``mi_coef``, or its schedule at the current ``progress_remaining``."""
-        return float(self.mi_coef(self._current_progress_remaining)) if callable(self.mi_coef) else self.mi_coef
+    def current(self, name: str) -> float:
+        """A hyperparameter of :data:`SCHEDULES` at this point of training: its value, or its schedule's at the
+        current ``progress_remaining``."""
+        value = getattr(self, name)
+        return float(value(self._current_progress_remaining)) if callable(value) else value
 
     # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.
 

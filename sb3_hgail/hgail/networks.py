@@ -81,9 +81,17 @@ class TaskTransitionModel(GaussianHead):
         return self.draw_latents(previous_latents, observations, deterministic, rng)[0]
 
     def draw_latents(
-        self, previous_latents: np.ndarray, observations: np.ndarray, deterministic: bool, rng: np.random.Generator
+        self,
+        previous_latents: np.ndarray,
+        observations: np.ndarray,
+        deterministic: bool,
+        rng: np.random.Generator,
+        temperature: float = 1.0,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """As :meth:`next_latents`, with log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now, and T's means."""
+        """
+        As :meth:`next_latents`, with log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now, and T's means.
+        A ``temperature`` other than 1 draws from T's Gaussian with its std scaled by it, and scores that density.
+        """
         # Called once per env step on a handful of rows, where torch's per-call overhead is most of the cost:
         # the same layers in numpy, on a copy of the weights taken whenever they have changed.
         x = np.concatenate([previous_latents, observations], axis=-1, dtype=np.float32)
@@ -98,6 +106,8 @@ class TaskTransitionModel(GaussianHead):
         noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
         # The Gaussian's log-density at mean + std * noise.
         log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * d * LOG_2PI
+        if temperature != 1.0:
+            noise, log_probs = temperature * noise, log_probs - d * np.log(temperature)
         return mean + np.exp(log_std) * noise, log_probs.astype(np.float32), mean
 
     def _numpy_layers(self) -> list:

@@ -59,6 +59,9 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     :param carry_mean: feed T its own mean of the step before as c_{t-1}, instead of the latent drawn there, so that
         the noise of the draws does not add up from step to step; HierGAIL sets it from its ``previous_latent``
 
+    ``temperature`` scales the noise of each draw (c_t = mean + temperature * std * noise) and its log-density with
+    it; HierGAIL sets it before each rollout from its ``latent_temperature``.
+
     With ``normalizer`` set (a :class:`~sb3_hgail.common.normalize.StateNormalizer`), the states are standardised
     before T and the policy see them.
     """
@@ -76,6 +79,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
         self.latent_dim = latent_dim
         self.initial_latent = initial_latent
         self.deterministic, self.carry_mean = deterministic, carry_mean
+        self.temperature = 1.0
         self.transition: TaskTransitionModel | None = None
         self.normalizer: StateNormalizer | None = None
         self.rng = np.random.default_rng()
@@ -96,7 +100,9 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
         """c_t ~ T(. | c_{t-1}, s_t), its log T, and what T reads as c_{t-1} at the next step (c_t, or T's mean)."""
         if self.transition is None:
             raise RuntimeError("TaskTransitionVecEnv has no task transition model yet; HierGAIL attaches it")
-        latents, log_probs, means = self.transition.draw_latents(previous_latents, observations, self.deterministic, self.rng)
+        latents, log_probs, means = self.transition.draw_latents(
+            previous_latents, observations, self.deterministic, self.rng, self.temperature
+        )
         return latents, log_probs, means if self.carry_mean else latents
 
     def _states(self, observations: np.ndarray) -> np.ndarray:
