@@ -321,7 +321,8 @@ benchmark-reliability: $(STAMP)
 	    --out results/diagnose/MountainToyCar-v1-300k-$$run.json || exit 1; \
 	done
 	# On the 4-step chain's dipping seeds, 3 and then 1, merged: lambda_1 falling linearly to 0 (seed 3 only), lambda_1
-	# at 0.2, I_c at 1 nat, and the learned reward divided by its running std.
+	# at 0.2, I_c at 1 nat, the learned reward divided by its running std, and the MI reward by Q_bar (with the 0.02
+	# labels as well).
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-lin-0.1 --hyperparams '{$(CHAIN_4), "mi_coef": "lin_0.1"}'
 	for seed in 3 1; do \
@@ -333,8 +334,27 @@ benchmark-reliability: $(STAMP)
 	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-reward-norm \
 	    --hyperparams '{$(CHAIN_4), "normalize_learned_reward": true}' || exit 1; \
 	done
-	for tag in mi-lin-0.1 mi-0.2 kl-1 reward-norm; do \
+	for seed in 3 1; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-labeller --hyperparams '{$(CHAIN_4), "mi_reward_labeller": true}' || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.02-chain-4-beta-lr-0.1-mi-labeller \
+	    --hyperparams '{"label_tau": 0.02, "transition_horizon": 4, "beta_lr": 0.1, "mi_reward_labeller": true}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.02-chain-4-beta-lr-0.1-mi-labeller
+	for tag in mi-lin-0.1 mi-0.2 kl-1 reward-norm mi-labeller; do \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-$$tag || exit 1; \
+	done
+	# The weaker PPO set's 16-step chain, seed 1 (it holds, and ends at 0.82): the MI reward by Q_bar; the learned reward
+	# normalised.
+	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
+	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-mi-labeller --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "mi_reward_labeller": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
+	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-reward-norm --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "normalize_learned_reward": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	for tag in mi-labeller reward-norm; do \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-$$tag || exit 1; \
 	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
