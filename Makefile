@@ -299,9 +299,10 @@ benchmark-reliability: $(STAMP)
 	done
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak-ppo/experts/MountainToyCarFullState-v1-ppo.zip \
 	  --out results/starts/MountainToyCar-v1-weak-ppo.json
-	# T reading its own mean with the slow labels (MEAN_CARRY): the shipped set's 10 seeds, the weaker PPO set's first 2;
-	# then on the 4- and the 16-step chain (the shipped set's seeds 1 and 3; the weaker PPO set's 0 to 4), stopped and
-	# merged; and the diagnoses of three of those seeds.
+	# T reading its own mean with the slow labels (MEAN_CARRY): the shipped set's 10 seeds (seeds 3 to 9 ran as benchmark
+	# run --seed S, then benchmark merge), the weaker PPO set's first 2 (a 10-seed command stopped after 2, merged); then
+	# on the 4- and the 16-step chain (the shipped set's seeds 1 and 3; the weaker PPO set's 0 to 4, as benchmark run,
+	# merged); and the diagnoses of three of those seeds.
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-mean-carry-label-tau-0.05 --hyperparams '{$(MEAN_CARRY)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-ppo-mean-carry-label-tau-0.05 --hyperparams '{$(MEAN_CARRY), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
@@ -346,16 +347,38 @@ benchmark-reliability: $(STAMP)
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-$$tag || exit 1; \
 	done
 	# The weaker PPO set's 16-step chain, seed 1 (it holds, and ends at 0.82): the MI reward by Q_bar; the learned reward
-	# normalised.
+	# normalised; lambda_1 annealed to 0.
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-mi-labeller --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "mi_reward_labeller": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-reward-norm --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "normalize_learned_reward": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
-	for tag in mi-labeller reward-norm; do \
+	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
+	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-mi-lin-0.1 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "mi_coef": "lin_0.1", "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	for tag in mi-labeller reward-norm mi-lin-0.1; do \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-$$tag || exit 1; \
 	done
+	# The rollouts' latents drawn at half T's noise (latent_temperature 0.5): the 4-step chain on the shipped set (seeds 3
+	# and 1 first, then the other eight; merged) and on the weaker PPO set (stopped after seed 0); the 16-step chain on
+	# the weaker PPO set (10 seeds) and on the shipped set's seeds 3 and 1 (merged).
+	for seed in 3 1 0 2 4 5 6 7 8 9; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5 --hyperparams '{$(CHAIN_4), "latent_temperature": 0.5}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --workers 1 --method hgail \
+	  --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5 --hyperparams \
+	  '{$(CHAIN_4), "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.5 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	for seed in 3 1; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.5 \
+	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.5}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.5
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json

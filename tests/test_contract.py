@@ -530,9 +530,9 @@ def test_the_learned_reward_normalised_by_its_running_std_keeps_its_sign_and_is_
     rms = model.learned_reward_rms
     assert rms is not None and raw.learned_reward_rms is None and rms.count > 256, "every learned reward counted"
     rollout = model._rollout_data(model.rollout_buffer)
-    model.learned_reward_rms = None
+    model.normalize_learned_reward = False
     unscaled = model._learned_reward(rollout)
-    model.learned_reward_rms = copy.deepcopy(rms)
+    model.normalize_learned_reward, model.learned_reward_rms = True, copy.deepcopy(rms)
     scaled = model._learned_reward(rollout)
     # Updated with this rollout first, then divided by the std of every reward so far; the mean is not taken off.
     expected_rms = copy.deepcopy(rms)
@@ -544,6 +544,11 @@ def test_the_learned_reward_normalised_by_its_running_std_keeps_its_sign_and_is_
     loaded = HierGAIL.load(tmp_path / "normalised.zip")
     assert loaded.learned_reward_rms.count == model.learned_reward_rms.count
     np.testing.assert_array_equal(loaded.learned_reward_rms.var, model.learned_reward_rms.var)
+    # Asked for on load, as rl-zoo's -i passes its hyperparameters, it starts scaling from then on.
+    raw.save(tmp_path / "raw.zip")
+    resumed = quiet(HierGAIL.load(tmp_path / "raw.zip", normalize_learned_reward=True))
+    assert resumed.learned_reward_rms is None and len(resumed._learned_reward(rollout)) == len(unscaled)
+    assert resumed.learned_reward_rms.count == pytest.approx(len(unscaled), abs=1e-3)
 
 
 def test_an_annealed_mi_coef_falls_in_training_is_checked_by_its_values_and_is_saved(toy_car_demos, tmp_path):
@@ -557,6 +562,8 @@ def test_an_annealed_mi_coef_falls_in_training_is_checked_by_its_values_and_is_s
         tiny_model(demos=toy_car_demos, mi_coef=lambda progress: 0.1 - 0.2 * (progress < 1))
     with pytest.raises(ValueError, match=r"mi_coef is a schedule that fails at progress_remaining=0.5"):
         tiny_model(demos=toy_car_demos, mi_coef=lambda progress: 0.1 / (progress - 0.5))
+    model._current_progress_remaining = -0.01  # a run resumed past its budget
+    assert model.current("mi_coef") == 0.0
     with pytest.raises(ValueError, match=r"mi_coef must be a finite number >= 0, got 'lin_0.1'"):
         tiny_model(demos=toy_car_demos, mi_coef="lin_0.1")
 

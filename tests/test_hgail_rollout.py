@@ -138,12 +138,14 @@ def test_a_latent_temperature_scales_each_draw_s_noise_and_scores_its_density():
 
 
 def test_hgail_sets_the_wrappers_temperature_before_each_rollout(toy_car_demos):
-    model = tiny_model(demos=toy_car_demos, latent_temperature=LinearSchedule(1.0, 0.5, 1.0))
+    model = tiny_model(demos=toy_car_demos, latent_temperature=LinearSchedule(0.9, 0.6, 1.0))
     temperatures = []
     draw = model.transition.draw_latents
     model.transition.draw_latents = lambda *args: temperatures.append(args[-1]) or draw(*args)
     model.learn(192)  # three rollouts of 64 steps, at progress_remaining 1, 2/3 and 1/3
-    assert sorted(set(temperatures), reverse=True) == pytest.approx([1.0, 1 - 0.5 / 3, 1 - 1 / 3])
+    # T itself at the reset before the first rollout, then the schedule's value in each rollout.
+    assert sorted(set(temperatures), reverse=True) == pytest.approx([1.0, 0.9, 0.8, 0.7])
+    assert temperatures[-1] == pytest.approx(0.7)
     with pytest.raises(ValueError, match="latent_temperature must be a finite number > 0"):
         tiny_model(demos=toy_car_demos, latent_temperature=0.0)
 

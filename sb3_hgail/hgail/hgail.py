@@ -24,7 +24,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
-from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.utils import check_for_correct_spaces, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 
@@ -193,7 +193,9 @@ class HierGAIL(PPO):
         is fitted to (with ``label_tau`` = 1 the two are one network)
     :param latent_temperature: the scale of the noise of the latents drawn in the training rollouts, c_t = mean +
         temperature * std * noise, with its log-density recorded for w_t (1: draws from T itself, the paper; below 1,
-        training acts closer to T's mean chain, which deterministic acting follows); a number or a schedule
+        training acts closer to T's mean chain, which deterministic acting follows); a number or a schedule, set on the
+        wrapper before each rollout (the latents of the reset before the first one, and ``predict``'s stochastic
+        acting, draw from T itself)
     :param normalize_learned_reward: divide the learned reward by the running std of all learned rewards so far
         (SB3's ``RunningMeanStd``, saved with the model), so that the value function's targets keep one scale while
         D and Q move; the mean is not taken off, since the reward's sign is what makes an episode's length pay or cost
@@ -211,7 +213,7 @@ class HierGAIL(PPO):
         save_demonstrations: bool = True,
         latent_dim: int = 1,
         initial_latent: str = "uniform",
-        mi_coef: float = 0.1,
+        mi_coef: float | Schedule = 0.1,
         kl_limit: float = 2.0,
         beta_init: float = 0.0,
         beta_lr: float = 0.01,
@@ -244,7 +246,7 @@ class HierGAIL(PPO):
         critic_warmup_steps: int = 0,
         label_tau: float = 1.0,
         mi_reward_labeller: bool = False,
-        latent_temperature: float = 1.0,
+        latent_temperature: float | Schedule = 1.0,
         normalize_learned_reward: bool = False,
         _init_setup_model: bool = True,
         **kwargs: Any,
@@ -299,7 +301,8 @@ class HierGAIL(PPO):
         self.label_tau = label_tau
         self.mi_reward_labeller = bool(mi_reward_labeller)
         self.latent_temperature = latent_temperature
-        self.learned_reward_rms = RunningMeanStd(shape=()) if normalize_learned_reward else None
+        self.normalize_learned_reward = bool(normalize_learned_reward)
+        self.learned_reward_rms: RunningMeanStd | None = None  # made at the first learned reward it scales
         self.pretrained = False
         self.save_demonstrations = bool(save_demonstrations)
         self.demonstrations_source = demonstrations_source(demonstrations, env_id)
@@ -570,7 +573,9 @@ class HierGAIL(PPO):
         self.logger.record("rollout/disc_reward_mean", reward_d.mean().item())
         self.logger.record("rollout/mi_reward_mean", reward_mi.mean().item())
         reward = reward.cpu().numpy()
-        if self.learned_reward_rms is not None:
+        if self.normalize_learned_reward:
+            if self.learned_reward_rms is None:
+                self.learned_reward_rms = RunningMeanStd(shape=())
             self.learned_reward_rms.update(reward)
             reward = reward / np.sqrt(self.learned_reward_rms.var + 1e-8)
             self.logger.record("rollout/learned_reward_scale", float(np.sqrt(self.learned_reward_rms.var)))
@@ -579,8 +584,10 @@ class HierGAIL(PPO):
     def current(self, name: str) -> float:
         """A hyperparameter of :data:`SCHEDULES` at this point of training: its value, or its schedule's at the
         current ``progress_remaining``."""
+        # SB3's progress_remaining as its own schedules read it, updated after each rollout; kept in [0, 1], since
+        # a run resumed past its budget starts from a value below 0.
         value = getattr(self, name)
-        return float(value(self._current_progress_remaining)) if callable(value) else value
+        return float(value(min(max(self._current_progress_remaining, 0.0), 1.0))) if callable(value) else value
 
     # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.
 
