@@ -379,6 +379,28 @@ benchmark-reliability: $(STAMP)
 	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.5}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.5
+	# The 8-step chain at t = 0.5 on both sets (seeds 3 and 1 of the shipped set, 1 and 0 of the weaker PPO set; merged).
+	for seed in 3 1; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 \
+	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "latent_temperature": 0.5}' || exit 1; \
+	done
+	for seed in 1 0; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-ppo-label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 --hyperparams \
+	    '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	done
+	# t = 0.25 carrying each set's chain to the other set, one seed each.
+	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
+	  --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.25 \
+	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.25}'
+	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 0 --timesteps 3e5 \
+	  --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.25 --hyperparams \
+	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "latent_temperature": 0.25, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	for tag in label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 weak-ppo-label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 \
+	  label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.25 weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.25; do \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
+	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json
