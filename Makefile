@@ -56,7 +56,8 @@ V1_CHAIN := "initial_latent": "uniform", "label_tau": 1.0, "transition_horizon":
 V1_T := "transition_steps": 5, "transition_batch_size": null, "pretrain_transition_steps": 1000
 # The continuous car's setting (its zoo entry now, with lean T): c_{-1} = 0, slow labels, the 8-step chain.
 SETTING := "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"
-# The discrete car's best shipped-set setting: the slow labels, T along 4 steps of its own mean chain, the faster dual step.
+# The discrete car's best shipped-set setting before the cooler draws (latent_temperature): the slow labels, T along 4
+# steps of its own mean chain, the faster dual step.
 CHAIN_4 := "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1
 # T reading its own mean of the step before, with the slow labels (the discrete car's probes).
 MEAN_CARRY := "previous_latent": "mean", "label_tau": 0.05
