@@ -398,8 +398,15 @@ benchmark-reliability: $(STAMP)
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 0 --timesteps 3e5 \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.25 --hyperparams \
 	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "latent_temperature": 0.25, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	# The shipped set's setting at t = 0.5 on the DQN's weaker set (stopped after 6 seeds).
+	for seed in 0 1 2 3 4 5; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5 --hyperparams \
+	    '{$(CHAIN_4), "latent_temperature": 0.5, "demonstrations": "demos/weak/MountainToyCar-v1"}' || exit 1; \
+	done
 	for tag in label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 weak-ppo-label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 \
-	  label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.25 weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.25; do \
+	  label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.25 weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.25 \
+	  weak-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5; do \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
 	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
