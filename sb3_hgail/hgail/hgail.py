@@ -25,7 +25,7 @@ from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
-from stable_baselines3.common.utils import check_for_correct_spaces, polyak_update
+from stable_baselines3.common.utils import FloatSchedule, check_for_correct_spaces, polyak_update
 from stable_baselines3.common.vec_env import VecEnv
 
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
@@ -577,8 +577,9 @@ class HierGAIL(PPO):
             if self.learned_reward_rms is None:
                 self.learned_reward_rms = RunningMeanStd(shape=())
             self.learned_reward_rms.update(reward)
-            reward = reward / np.sqrt(self.learned_reward_rms.var + 1e-8)
-            self.logger.record("rollout/learned_reward_scale", float(np.sqrt(self.learned_reward_rms.var)))
+            scale = np.sqrt(self.learned_reward_rms.var + 1e-8)
+            reward = reward / scale
+            self.logger.record("rollout/learned_reward_scale", float(scale))
         return reward
 
     def current(self, name: str) -> float:
@@ -586,8 +587,7 @@ class HierGAIL(PPO):
         current ``progress_remaining``."""
         # SB3's progress_remaining as its own schedules read it, updated after each rollout; kept in [0, 1], since
         # a run resumed past its budget starts from a value below 0.
-        value = getattr(self, name)
-        return float(value(min(max(self._current_progress_remaining, 0.0), 1.0))) if callable(value) else value
+        return FloatSchedule(getattr(self, name))(min(max(self._current_progress_remaining, 0.0), 1.0))
 
     # Phase 2: T by self-supervision on the demonstrations, under the information bottleneck.
 
