@@ -63,6 +63,7 @@ DEFAULT_HPARAMS = (
     "pretrain_epochs",
     "pretrain_transition_steps",
     "pretrain_transition_batch_size",
+    "pretrain_transition_horizon",
     "pretrain_kl_coef",
     "label_tau",
     "mi_reward_labeller",

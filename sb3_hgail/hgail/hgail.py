@@ -88,6 +88,7 @@ HYPERPARAMETER_RANGES = {
     "pretrain_epochs": COUNT,
     "pretrain_transition_steps": COUNT,
     "pretrain_transition_batch_size": BATCH_SIZE,
+    "pretrain_transition_horizon": Range(1, integer=True, optional=True),
     "pretrain_kl_coef": NON_NEGATIVE,
     "critic_warmup_steps": COUNT,
     "label_tau": Range(0, open_low=True, high=1),
@@ -176,6 +177,7 @@ class HierGAIL(PPO):
         first rollout (the paper's set-up for FetchPickAndPlace); 0 starts from scratch
     :param pretrain_transition_steps: gradient steps on T after the CVAE pre-training
     :param pretrain_transition_batch_size: demonstration steps per gradient step on T in pre-training (``None``: all)
+    :param pretrain_transition_horizon: ``transition_horizon`` for T's pre-training alone (``None``: the same)
     :param pretrain_kl_coef: weight of KL(Q || N(0, I)) in the CVAE loss
     :param pretrain_log_std: let the CVAE fit the policy's log std too (a Gaussian policy's); ``False`` fits the
         mean alone and keeps ``log_std_init``, so that PPO starts from the pre-trained mean with the std it would
@@ -240,6 +242,7 @@ class HierGAIL(PPO):
         pretrain_epochs: int = 50,
         pretrain_transition_steps: int = 1000,
         pretrain_transition_batch_size: int | None = 512,
+        pretrain_transition_horizon: int | None = None,
         pretrain_kl_coef: float = 0.1,
         pretrain_log_std: bool = True,
         normalize_states: bool = False,
@@ -294,6 +297,7 @@ class HierGAIL(PPO):
         self.aux_net_arch = [64, 64] if aux_net_arch is None else list(aux_net_arch)
         self.pretrain_epochs, self.pretrain_transition_steps = pretrain_epochs, pretrain_transition_steps
         self.pretrain_transition_batch_size = pretrain_transition_batch_size
+        self.pretrain_transition_horizon = pretrain_transition_horizon
         self.pretrain_kl_coef = pretrain_kl_coef
         self.pretrain_log_std = bool(pretrain_log_std)
         self.normalize_states = normalize_states
@@ -376,11 +380,13 @@ class HierGAIL(PPO):
         total_timesteps, callback = super()._setup_learn(total_timesteps, *args, **kwargs)
         if self.expert is None:  # loaded from a zip saved without them
             self.expert = reread_expert_data(self.demonstrations_source, self.state_space, self.action_space)
-        if self.transition_horizon > len(self.expert.observations):
-            raise ValueError(
-                f"transition_horizon={self.transition_horizon} is longer than the demonstrations "
-                f"({len(self.expert.observations)} steps): T cannot be unrolled over them; pass at most that many"
-            )
+        for name in ("transition_horizon", "pretrain_transition_horizon"):
+            horizon = getattr(self, name)
+            if horizon is not None and horizon > len(self.expert.observations):
+                raise ValueError(
+                    f"{name}={horizon} is longer than the demonstrations "
+                    f"({len(self.expert.observations)} steps): T cannot be unrolled over them; pass at most that many"
+                )
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
             if vec_normalize is not None and vec_normalize.training and vec_normalize.norm_obs:
@@ -421,7 +427,7 @@ class HierGAIL(PPO):
         labels = self._transition_labels() if self.transition_labels == "mean" else None
         for done in range(0, self.pretrain_transition_steps, self.transition_steps):
             steps = min(self.transition_steps, self.pretrain_transition_steps - done)
-            self._train_transition(self.pretrain_transition_batch_size, steps, labels)
+            self._train_transition(self.pretrain_transition_batch_size, steps, labels, self.pretrain_transition_horizon)
         self.pretrained = True
 
     def learn(
@@ -654,16 +660,19 @@ class HierGAIL(PPO):
         """
         return self.kl_limit * self.latent_dim
 
-    def _train_transition(self, batch_size: int | None, steps: int | None = None, labels: th.Tensor | None = None) -> None:
+    def _train_transition(
+        self, batch_size: int | None, steps: int | None = None, labels: th.Tensor | None = None, horizon: int | None = None
+    ) -> None:
         """
         ``steps`` (default ``transition_steps``) gradient steps on T's Lagrangian, then one dual step on beta, on
-        ``labels`` of the demonstrations if given, else on Q's now.
+        ``labels`` of the demonstrations if given, else on Q's now, along windows of ``horizon`` steps (default
+        ``transition_horizon``).
         """
         states, labels, previous = self._transition_inputs(labels)
         r = marginal(self.latent_dim, self.device)
         i_c = self.information_limit
         for _ in range(self.transition_steps if steps is None else steps):
-            stats, chain_nll = self._transition_chain_loss(states, labels, previous, batch_size, r, i_c)
+            stats, chain_nll = self._transition_chain_loss(states, labels, previous, batch_size, r, i_c, horizon)
             self.transition.optimizer.zero_grad()
             stats.loss.backward()
             self.transition.optimizer.step()
@@ -676,17 +685,17 @@ class HierGAIL(PPO):
         self.logger.record("train/I_c", i_c)
 
     def _transition_chain_loss(
-        self, states, labels, previous, batch_size: int | None, r, i_c: float
+        self, states, labels, previous, batch_size: int | None, r, i_c: float, horizon: int | None = None
     ) -> tuple[TransitionStats, th.Tensor | None]:
         """
-        T's Lagrangian of eq. (6)-(7) on windows of ``transition_horizon`` demonstration steps, each step reading
-        c_hat_{t-1}, and above one step the chain term, returned apart as well: the NLL of the labels along T's own
-        mean chain, where each step past a window's first reads T's mean of the step before, as deterministic acting
-        reads it (where an episode starts, the fresh c_{-1} of eq. (5)'s term), so that its gradient runs back through
-        the chain. That term reaches T through its mean alone (its std detached): the draws of training read latents
-        like c_hat_{t-1}, and eq. (5)'s term fits the std to those.
+        T's Lagrangian of eq. (6)-(7) on windows of ``horizon`` (default ``transition_horizon``) demonstration steps,
+        each step reading c_hat_{t-1}, and above one step the chain term, returned apart as well: the NLL of the labels
+        along T's own mean chain, where each step past a window's first reads T's mean of the step before, as
+        deterministic acting reads it (where an episode starts, the fresh c_{-1} of eq. (5)'s term), so that its
+        gradient runs back through the chain. That term reaches T through its mean alone (its std detached): the draws
+        of training read latents like c_hat_{t-1}, and eq. (5)'s term fits the std to those.
         """
-        horizon, n = self.transition_horizon, len(states)
+        horizon, n = self.transition_horizon if horizon is None else horizon, len(states)
         if horizon == 1 and batch_size is None:
             return transition_loss(self.transition(previous, states), labels, r, self.beta, i_c), None
         if batch_size is None:  # windows tile the demonstrations from a random offset, each step once but the wrap
