@@ -409,6 +409,22 @@ benchmark-reliability: $(STAMP)
 	  weak-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5; do \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
 	done
+	# T's pre-training along 16 or 8 steps of its chain (pretrain_transition_horizon) with the 4-step chain in training,
+	# then with the 0.02 labels (t = 0.5, 0.25; then the 8-step chain in training): seed 3 of the shipped set and
+	# seed 0 of the weaker PPO set each (merged).
+	for run in "0.05 4 0.5 16" "0.05 4 0.5 8" "0.02 4 0.5 16" "0.02 4 0.25 16" "0.02 8 0.5 16"; do \
+	  set -- $$run; tag=label-tau-$$1-chain-$$2-beta-lr-0.1-temperature-$$3-pretrain-chain-$$4; \
+	  setting='"label_tau": '$$1', "transition_horizon": '$$2', "beta_lr": 0.1, "latent_temperature": '$$3', "pretrain_transition_horizon": '$$4; \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
+	    --tag=-300k-$$tag --hyperparams "{$$setting}" || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 0 --timesteps 3e5 \
+	    --tag=-300k-weak-ppo-$$tag --hyperparams "{$$setting, \"demonstrations\": \"demos/weak-ppo/MountainToyCar-v1\"}" || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-ppo-$$tag || exit 1; \
+	done
+	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.02-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16-hgail-seed3.zip \
+	  --env MountainToyCar-v1 --episodes 100 \
+	  --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.02-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16-hgail-seed3.json
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json

@@ -183,6 +183,7 @@ BAD_HYPERPARAMETERS = [
     ("pretrain_epochs", -1, "an integer >= 0"),
     ("pretrain_transition_steps", -1, "an integer >= 0"),
     ("pretrain_transition_batch_size", 0, "None or an integer >= 1"),
+    ("pretrain_transition_horizon", 0, "None or an integer >= 1"),
     ("pretrain_kl_coef", -0.1, "a finite number >= 0"),
     ("critic_warmup_steps", -1, "an integer >= 0"),
     ("label_tau", 0.0, "a finite number > 0 and <= 1"),
@@ -212,6 +213,23 @@ def test_pretrain_takes_exactly_pretrain_transition_steps_on_t(toy_car_demos, st
     assert (int(state[0]["step"]) if state else 0) == expected
     unchanged = all(th.equal(a, b) for a, b in zip(before, model.transition.parameters(), strict=True))
     assert unchanged == (expected == 0)
+
+
+def test_pretrain_transition_horizon_unrolls_t_in_pre_training_alone(toy_car_demos):
+    """Each gradient step on T runs T once for eq. (5)'s term and once per chain step past a window's first."""
+    model = tiny_model(
+        demos=toy_car_demos, pretrain_epochs=1, pretrain_transition_steps=4, transition_steps=2, pretrain_transition_horizon=5
+    )
+    passes = []
+    model.transition.register_forward_hook(lambda *_: passes.append(1))
+    model.learn(0)
+    assert len(passes) == 4 * 5  # pre-training: windows of 5
+    passes.clear()
+    model._train_transition(None)
+    assert len(passes) == 2 * 1  # training: transition_horizon=1, eq. (5) alone
+    model = tiny_model(demos=toy_car_demos, pretrain_transition_horizon=10**6, pretrain_epochs=1)
+    with pytest.raises(ValueError, match="pretrain_transition_horizon=1000000 is longer than the demonstrations"):
+        model.learn(0)
 
 
 @pytest.mark.parametrize("fit_std", [True, False])

@@ -150,6 +150,35 @@ def test_hgail_sets_the_wrappers_temperature_before_each_rollout(toy_car_demos):
         tiny_model(demos=toy_car_demos, latent_temperature=0.0)
 
 
+def test_one_temperature_per_env_scales_that_env_s_draws_and_their_density(toy_car_demos):
+    """Each env's row is drawn at its own temperature, also where one env's row is drawn alone (a terminal state)."""
+    model = tiny_model(make_vec_env("MountainToyCar-v1", n_envs=2, seed=0), toy_car_demos, latent_temperature=[1.0, 0.25])
+    assert np.array_equal(model._rollout_temperature(), [1.0, 0.25])
+    wrapper, t = model.env, model.transition
+    previous, states = np.zeros((2, 1), dtype=np.float32), np.array([[-0.5], [-0.5]], dtype=np.float32)
+    wrapper.temperature = model._rollout_temperature()
+    wrapper.rng = np.random.default_rng(1)
+    cooled, log_probs, _ = wrapper._draw(previous, states)
+    latents, _, means = t.draw_latents(previous, states, False, np.random.default_rng(1))
+    np.testing.assert_allclose(cooled - means, [[1.0], [0.25]] * (latents - means), rtol=1e-4, atol=1e-6)
+    with th.no_grad():
+        dist = t(th.as_tensor(previous), th.as_tensor(states))
+        scale = th.tensor([[1.0], [0.25]])
+        expected = Independent(Normal(dist.mean, scale * dist.stddev), 1).log_prob(th.as_tensor(cooled)).numpy()
+    np.testing.assert_allclose(log_probs, expected, rtol=1e-5, atol=1e-4)
+    wrapper.rng = np.random.default_rng(1)
+    alone = wrapper._draw(previous[1:], states[1:], slice(1, 2))[0]  # env 1's row alone, with env 0's noise
+    np.testing.assert_allclose(alone - means[:1], 0.25 * (latents[:1] - means[:1]), rtol=1e-4, atol=1e-6)
+
+
+def test_one_temperature_per_env_needs_one_positive_number_per_env(toy_car_demos):
+    with pytest.raises(ValueError, match=r"latent_temperature\[1\] must be a finite number > 0, got 0"):
+        tiny_model(demos=toy_car_demos, latent_temperature=[0.5, 0])
+    model = tiny_model(make_vec_env("MountainToyCar-v1", n_envs=2, seed=0), toy_car_demos, latent_temperature=[0.5] * 3)
+    with pytest.raises(ValueError, match=r"latent_temperature has 3 values, one per env was expected \(2 envs\)"):
+        model.learn(64)
+
+
 def counting_transition(model):
     """Make the model act with c_t = c_{t-1} + 1 and report log T = c_{t-1}, so that every row tells where it came from."""
     model.transition.draw_latents = lambda previous, observations, deterministic, rng, temperature=1.0: (

@@ -31,7 +31,14 @@ from stable_baselines3.common.vec_env import VecEnv
 from sb3_hgail.common.expert import ExpertData, demonstrations_source, env_id_of, expert_data, reread_expert_data
 from sb3_hgail.common.normalize import StateNormalizer
 from sb3_hgail.common.optim import LeanAdam
-from sb3_hgail.common.validation import Range, check_choice, check_hyperparameters, check_layer_sizes, check_schedule
+from sb3_hgail.common.validation import (
+    Range,
+    check_choice,
+    check_hyperparameters,
+    check_layer_sizes,
+    check_range,
+    check_schedule,
+)
 from sb3_hgail.hgail.cvae import train_cvae
 from sb3_hgail.hgail.losses import (
     DISC_REWARDS,
@@ -195,9 +202,10 @@ class HierGAIL(PPO):
         is fitted to (with ``label_tau`` = 1 the two are one network)
     :param latent_temperature: the scale of the noise of the latents drawn in the training rollouts, c_t = mean +
         temperature * std * noise, with its log-density recorded for w_t (1: draws from T itself, the paper; below 1,
-        training acts closer to T's mean chain, which deterministic acting follows); a number or a schedule, set on the
-        wrapper before each rollout (the latents of the reset before the first one, and ``predict``'s stochastic
-        acting, draw from T itself)
+        training acts closer to T's mean chain, which deterministic acting follows); a number, a schedule, or a list
+        of one number per env (a spread of noise levels, so that some envs act close to T's mean chain while others
+        explore), set on the wrapper before each rollout (the latents of the reset before the first one, and
+        ``predict``'s stochastic acting, draw from T itself)
     :param normalize_learned_reward: divide the learned reward by the running std of all learned rewards so far
         (SB3's ``RunningMeanStd``, saved with the model), so that the value function's targets keep one scale while
         D and Q move; the mean is not taken off, since the reward's sign is what makes an episode's length pay or cost
@@ -249,7 +257,7 @@ class HierGAIL(PPO):
         critic_warmup_steps: int = 0,
         label_tau: float = 1.0,
         mi_reward_labeller: bool = False,
-        latent_temperature: float | Schedule = 1.0,
+        latent_temperature: float | Schedule | list[float] = 1.0,
         normalize_learned_reward: bool = False,
         _init_setup_model: bool = True,
         **kwargs: Any,
@@ -257,9 +265,13 @@ class HierGAIL(PPO):
         # All arguments are in locals() here, before anything else is defined; a schedule is checked by its values.
         arguments = dict(locals())
         scheduled = [name for name in SCHEDULES if callable(arguments[name])]
-        check_hyperparameters(arguments, {k: v for k, v in HYPERPARAMETER_RANGES.items() if k not in scheduled})
+        per_env = ["latent_temperature"] if isinstance(latent_temperature, list | tuple) else []
+        skipped = scheduled + per_env
+        check_hyperparameters(arguments, {k: v for k, v in HYPERPARAMETER_RANGES.items() if k not in skipped})
         for name in scheduled:
             check_schedule(name, arguments[name], HYPERPARAMETER_RANGES[name])
+        for i, value in enumerate(latent_temperature if per_env else []):
+            check_range(f"latent_temperature[{i}]", value, HYPERPARAMETER_RANGES["latent_temperature"])
         if aux_net_arch is not None:
             check_layer_sizes("aux_net_arch", aux_net_arch)
         self.latent_dim = int(latent_dim)
@@ -387,6 +399,10 @@ class HierGAIL(PPO):
                     f"{name}={horizon} is longer than the demonstrations "
                     f"({len(self.expert.observations)} steps): T cannot be unrolled over them; pass at most that many"
                 )
+        if isinstance(self.latent_temperature, list | tuple) and len(self.latent_temperature) != self.n_envs:
+            raise ValueError(
+                f"latent_temperature has {len(self.latent_temperature)} values, one per env was expected ({self.n_envs} envs)"
+            )
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
             if vec_normalize is not None and vec_normalize.training and vec_normalize.norm_obs:
@@ -455,8 +471,8 @@ class HierGAIL(PPO):
     def collect_rollouts(
         self, env: VecEnv, callback: LatentRolloutCallback, rollout_buffer: LatentRolloutBuffer, n_rollout_steps: int
     ) -> bool:
-        self.env.temperature = self.current("latent_temperature")
-        self.logger.record("rollout/latent_temperature", self.env.temperature)
+        self.env.temperature = self._rollout_temperature()
+        self.logger.record("rollout/latent_temperature", float(np.mean(self.env.temperature)))
         if not super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps):
             return False
         rollout = self._rollout_data(rollout_buffer)
@@ -587,6 +603,12 @@ class HierGAIL(PPO):
             reward = reward / scale
             self.logger.record("rollout/learned_reward_scale", float(scale))
         return reward
+
+    def _rollout_temperature(self) -> float | np.ndarray:
+        """The temperature of this rollout's draws: ``latent_temperature`` now, or its one value per env."""
+        if not isinstance(self.latent_temperature, list | tuple):
+            return self.current("latent_temperature")
+        return np.asarray(self.latent_temperature, dtype=np.float32)
 
     def current(self, name: str) -> float:
         """A hyperparameter of :data:`SCHEDULES` at this point of training: its value, or its schedule's at the

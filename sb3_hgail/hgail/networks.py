@@ -86,11 +86,12 @@ class TaskTransitionModel(GaussianHead):
         observations: np.ndarray,
         deterministic: bool,
         rng: np.random.Generator,
-        temperature: float = 1.0,
+        temperature: float | np.ndarray = 1.0,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """
         As :meth:`next_latents`, with log T(c_t | c_{t-1}, s_t) of the latents drawn, as T is now, and T's means.
-        A ``temperature`` other than 1 draws from T's Gaussian with its std scaled by it, and scores that density.
+        A ``temperature`` other than 1 draws from T's Gaussian with its std scaled by it, and scores that density;
+        an array holds one temperature per row.
         """
         # Called once per env step on a handful of rows, where torch's per-call overhead is most of the cost:
         # the same layers in numpy, on a copy of the weights taken whenever they have changed.
@@ -106,7 +107,10 @@ class TaskTransitionModel(GaussianHead):
         noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
         # The Gaussian's log-density at mean + std * noise.
         log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * d * LOG_2PI
-        if temperature != 1.0:
+        if np.ndim(temperature) > 0:
+            scale = np.asarray(temperature, dtype=np.float32)
+            noise, log_probs = scale[:, None] * noise, log_probs - d * np.log(scale)
+        elif temperature != 1.0:
             noise, log_probs = temperature * noise, log_probs - d * np.log(temperature)
         return mean + np.exp(log_std) * noise, log_probs.astype(np.float32), mean
 

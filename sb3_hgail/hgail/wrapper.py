@@ -60,7 +60,8 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
         the noise of the draws does not add up from step to step; HierGAIL sets it from its ``previous_latent``
 
     ``temperature`` scales the noise of each draw (c_t = mean + temperature * std * noise) and its log-density with
-    it; HierGAIL sets it before each rollout from its ``latent_temperature``.
+    it, one number for all envs or an array of one per env; HierGAIL sets it before each rollout from its
+    ``latent_temperature``.
 
     With ``normalizer`` set (a :class:`~sb3_hgail.common.normalize.StateNormalizer`), the states are standardised
     before T and the policy see them.
@@ -96,12 +97,18 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
     def _initial(self, n: int) -> np.ndarray:
         return initial_latents(n, self.latent_dim, self.initial_latent, self.rng, self.deterministic)
 
-    def _draw(self, previous_latents: np.ndarray, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """c_t ~ T(. | c_{t-1}, s_t), its log T, and what T reads as c_{t-1} at the next step (c_t, or T's mean)."""
+    def _draw(
+        self, previous_latents: np.ndarray, observations: np.ndarray, envs: slice = slice(None)
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """
+        c_t ~ T(. | c_{t-1}, s_t) for the ``envs`` of the rows, its log T, and what T reads as c_{t-1} at the next
+        step (c_t, or T's mean).
+        """
         if self.transition is None:
             raise RuntimeError("TaskTransitionVecEnv has no task transition model yet; HierGAIL attaches it")
+        temperature = self.temperature if np.ndim(self.temperature) == 0 else self.temperature[envs]
         latents, log_probs, means = self.transition.draw_latents(
-            previous_latents, observations, self.deterministic, self.rng, self.temperature
+            previous_latents, observations, self.deterministic, self.rng, temperature
         )
         return latents, log_probs, means if self.carry_mean else latents
 
@@ -128,7 +135,7 @@ class TaskTransitionVecEnv(LatentSlotVecEnv):
             if terminal is not None:
                 terminal = self._states(terminal)
                 # SB3 bootstraps timeouts from the value of the terminal observation, which needs its latent.
-                terminal_latent = self._draw(previous[i : i + 1], terminal[None])[0][0]
+                terminal_latent = self._draw(previous[i : i + 1], terminal[None], slice(i, i + 1))[0][0]
                 infos[i]["terminal_observation"] = np.concatenate([terminal, terminal_latent])
             previous[i] = self._initial(1)[0]
         self.previous_latents = previous
