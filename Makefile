@@ -59,6 +59,9 @@ SETTING := "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_
 # The discrete car's best shipped-set setting before the cooler draws (latent_temperature): the slow labels, T along 4
 # steps of its own mean chain, the faster dual step.
 CHAIN_4 := "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1
+# The discrete car's setting with T pre-trained along 16 steps of its chain, the 0.03 labels and the rollouts' latents
+# drawn at half T's noise in four envs and a tenth of it in the other four.
+SPREAD := "label_tau": 0.03, "transition_horizon": 4, "beta_lr": 0.1, "latent_temperature": [0.5, 0.5, 0.5, 0.5, 0.1, 0.1, 0.1, 0.1], "pretrain_transition_horizon": 16
 # T reading its own mean of the step before, with the slow labels (the discrete car's probes).
 MEAN_CARRY := "previous_latent": "mean", "label_tau": 0.05
 benchmark: $(STAMP)
@@ -410,9 +413,11 @@ benchmark-reliability: $(STAMP)
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
 	done
 	# T's pre-training along 16 or 8 steps of its chain (pretrain_transition_horizon) with the 4-step chain in training,
-	# then with the 0.02 labels (t = 0.5, 0.25; then the 8-step chain in training): seed 3 of the shipped set and
-	# seed 0 of the weaker PPO set each (merged).
-	for run in "0.05 4 0.5 16" "0.05 4 0.5 8" "0.02 4 0.5 16" "0.02 4 0.25 16" "0.02 8 0.5 16"; do \
+	# then with the 0.02 labels (t = 0.5, 0.25; then the 8-step chain in training), the 0.03 labels, and the 0.05 labels
+	# at t = 0.25: seed 3 of the shipped set and seed 0 of the weaker PPO set each (merged). Then more seeds of the
+	# first (shipped 1 and 6, PPO set 1 to 3; stopped there), and the spread of temperatures, 10 seeds on each set.
+	for run in "0.05 4 0.5 16" "0.05 4 0.5 8" "0.02 4 0.5 16" "0.02 4 0.25 16" "0.02 8 0.5 16" "0.03 4 0.5 16" \
+	  "0.05 4 0.25 16"; do \
 	  set -- $$run; tag=label-tau-$$1-chain-$$2-beta-lr-0.1-temperature-$$3-pretrain-chain-$$4; \
 	  setting='"label_tau": '$$1', "transition_horizon": '$$2', "beta_lr": 0.1, "latent_temperature": '$$3', "pretrain_transition_horizon": '$$4; \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
@@ -422,9 +427,41 @@ benchmark-reliability: $(STAMP)
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-ppo-$$tag || exit 1; \
 	done
+	for seed in 1 6; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 \
+	    --hyperparams '{$(CHAIN_4), "latent_temperature": 0.5, "pretrain_transition_horizon": 16}' || exit 1; \
+	done
+	for seed in 1 2 3; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 --hyperparams \
+	    '{$(CHAIN_4), "latent_temperature": 0.5, "pretrain_transition_horizon": 16, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	done
+	for tag in label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 \
+	  weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16; do \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
+	done
+	for seed in 3 1 6 0 2 4 5 7 8 9; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 --hyperparams '{$(SPREAD)}' || exit 1; \
+	done
+	for seed in 0 2 1 3 4 5 6 7 8 9; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
+	    --hyperparams '{$(SPREAD), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	done
+	for tag in label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
+	  weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16; do \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
+	done
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.02-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16-hgail-seed3.zip \
 	  --env MountainToyCar-v1 --episodes 100 \
 	  --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.02-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16-hgail-seed3.json
+	for tag in label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 \
+	  label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16; do \
+	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$tag-hgail-seed3.zip --env MountainToyCar-v1 \
+	    --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-$$tag-hgail-seed3.json || exit 1; \
+	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
 	  --out results/logs/MountainToyCarContinuous-v1-300k-setting-schedules.json

@@ -203,8 +203,9 @@ class HierGAIL(PPO):
     :param latent_temperature: the scale of the noise of the latents drawn in the training rollouts, c_t = mean +
         temperature * std * noise, with its log-density recorded for w_t (1: draws from T itself, the paper; below 1,
         training acts closer to T's mean chain, which deterministic acting follows); a number, a schedule, or a list
-        of one number per env (a spread of noise levels, so that some envs act close to T's mean chain while others
-        explore), set on the wrapper before each rollout (the latents of the reset before the first one, and
+        of numbers spread over the envs in equal blocks (``[0.5, 0.1]`` on 8 envs: 0.5 in the first four, 0.1 in the
+        others; a spread of noise levels, so that the policy also trains on latents close to T's mean chain), set on
+        the wrapper before each rollout (the latents of the reset before the first one, and
         ``predict``'s stochastic acting, draw from T itself)
     :param normalize_learned_reward: divide the learned reward by the running std of all learned rewards so far
         (SB3's ``RunningMeanStd``, saved with the model), so that the value function's targets keep one scale while
@@ -399,9 +400,10 @@ class HierGAIL(PPO):
                     f"{name}={horizon} is longer than the demonstrations "
                     f"({len(self.expert.observations)} steps): T cannot be unrolled over them; pass at most that many"
                 )
-        if isinstance(self.latent_temperature, list | tuple) and len(self.latent_temperature) != self.n_envs:
+        if isinstance(self.latent_temperature, list | tuple) and self.n_envs % len(self.latent_temperature):
             raise ValueError(
-                f"latent_temperature has {len(self.latent_temperature)} values, one per env was expected ({self.n_envs} envs)"
+                f"latent_temperature has {len(self.latent_temperature)} values, so the envs must split into that many "
+                f"equal blocks, but there are {self.n_envs} envs"
             )
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
@@ -605,10 +607,11 @@ class HierGAIL(PPO):
         return reward
 
     def _rollout_temperature(self) -> float | np.ndarray:
-        """The temperature of this rollout's draws: ``latent_temperature`` now, or its one value per env."""
+        """The temperature of this rollout's draws: ``latent_temperature`` now, or one value per env from its list."""
         if not isinstance(self.latent_temperature, list | tuple):
             return self.current("latent_temperature")
-        return np.asarray(self.latent_temperature, dtype=np.float32)
+        values = np.asarray(self.latent_temperature, dtype=np.float32)
+        return np.repeat(values, self.n_envs // len(values))
 
     def current(self, name: str) -> float:
         """A hyperparameter of :data:`SCHEDULES` at this point of training: its value, or its schedule's at the
