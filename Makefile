@@ -49,10 +49,15 @@ clean:
 
 # The committed results in results/ were made by these commands (about 1.5 hours on 2 cores; see docs/benchmarks.md).
 # The continuous car's zoo entry took beta_lr 0.1 after most of its runs: those pin the 0.01 they ran at, which is
-# the constructor's default and the discrete car's (no-bottleneck needs no pin: there beta stays 0). Later it took
-# the setting on lean T: the runs made before then pin what they ran at, the entry's old chain and T's full
-# updates (V1_CHAIN, V1_T: the constructor's defaults, and the discrete car's, where a loop runs both cars).
+# the constructor's default and the discrete car's then (no-bottleneck needs no pin: there beta stays 0). Later it
+# took the setting on lean T: the runs made before then pin what they ran at, the entry's old chain and T's full
+# updates (V1_CHAIN, V1_T: the constructor's defaults, and the discrete car's then, where a loop runs both cars).
 V1_CHAIN := "initial_latent": "uniform", "label_tau": 1.0, "transition_horizon": 1
+# The discrete car's zoo entry took its setting (SPREAD, below) after all of its other runs: each of those pins what it
+# ran at, the constructor's defaults, first among its hyperparameters so that its own keys override them (D_OLD; in
+# double quotes D_OLD_QUOTED).
+D_OLD := "label_tau": 1.0, "transition_horizon": 1, "beta_lr": 0.01, "latent_temperature": 1.0, "pretrain_transition_horizon": null
+D_OLD_QUOTED := \"label_tau\": 1.0, \"transition_horizon\": 1, \"beta_lr\": 0.01, \"latent_temperature\": 1.0, \"pretrain_transition_horizon\": null
 V1_T := "transition_steps": 5, "transition_batch_size": null, "pretrain_transition_steps": 1000
 # The continuous car's setting (its zoo entry now, with lean T): c_{-1} = 0, slow labels, the 8-step chain.
 SETTING := "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"
@@ -65,18 +70,18 @@ SPREAD := "label_tau": 0.03, "transition_horizon": 4, "beta_lr": 0.1, "latent_te
 # T reading its own mean of the step before, with the slow labels (the discrete car's probes).
 MEAN_CARRY := "previous_latent": "mean", "label_tau": 0.05
 benchmark: $(STAMP)
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost \
 	  --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
 	# Its HierGAIL, CVAE and CVAE+T2M rows ran again at the entry's setting on lean T (benchmark run, then merge).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo --workers 1
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{"kl_limit": 1e9}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{$(D_OLD), "kl_limit": 1e9}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{$(V1_CHAIN), $(V1_T), "kl_limit": 1e9}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-from-scratch --hyperparams '{"pretrain_epochs": 0}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-from-scratch --hyperparams '{$(D_OLD), "pretrain_epochs": 0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch \
 	  --hyperparams '{$(V1_CHAIN), $(V1_T), "pretrain_epochs": 0, "beta_lr": 0.01}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 5e5 --tag=-500k
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 3 --timesteps 5e5 --tag=-500k
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 5e5 --tag=-500k --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail --workers 2 \
 	  --tag=-label-tau-0.05-chain-8-beta-lr-0.1-zero-start \
@@ -112,13 +117,13 @@ benchmark-reliability: $(STAMP)
 	  --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-beta-lr-0.1 \
 	  --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
-	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k
-	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak --hyperparams '{"demonstrations": "demos/weak/MountainToyCar-v1"}'
-	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{"transition_std_floor": 0.05, "kl_limit": 3.0}'
+	$(RELIABILITY) --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --tag=-300k
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak --hyperparams '{$(D_OLD), "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-floor-0.05 --hyperparams '{$(D_OLD), "transition_std_floor": 0.05, "kl_limit": 3.0}'
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
-	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{$(V1_CHAIN), $(V1_T), "previous_latent": "mean", "beta_lr": 0.01}' || exit 1; \
+	  $(RELIABILITY) --task $$task --tag=-300k-mean-carry --hyperparams '{$(D_OLD), $(V1_CHAIN), $(V1_T), "previous_latent": "mean", "beta_lr": 0.01}' || exit 1; \
 	done
-	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05 --hyperparams '{"label_tau": 0.05}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05 --hyperparams '{$(D_OLD), "label_tau": 0.05}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-beta-lr-0.1 \
 	  --hyperparams '{$(V1_T), "initial_latent": "uniform", "transition_horizon": 1, "label_tau": 0.05, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
@@ -128,23 +133,23 @@ benchmark-reliability: $(STAMP)
 	    --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.05-hgail-seed$$seed.json || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-sampled-labels --hyperparams '{"transition_labels": "sample"}'
+	  --tag=-300k-sampled-labels --hyperparams '{$(D_OLD), "transition_labels": "sample"}'
 	for seed in 1 2 4 7 8; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-hgail-seed$$seed.zip --env MountainToyCar-v1 \
 	    --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-hgail-seed$$seed.json || exit 1; \
 	done
-	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-tbatch-1024 --hyperparams '{"transition_batch_size": 1024}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-tbatch-1024 --hyperparams '{$(D_OLD), "transition_batch_size": 1024}'
 	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCarContinuous-v1 --tag=-300k-tbatch-1024.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-tbatch-1024 --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.01}'
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-tbatch-1024-beta-lr-0.1 \
-	    --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1}' && \
+	    --hyperparams '{$(D_OLD), $(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1}' && \
 	  $(RELIABILITY) --task $$task --tag=-300k-weak-tbatch-1024-beta-lr-0.1 \
-	    --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1, "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
+	    --hyperparams '{$(D_OLD), $(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1, "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
 	done
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-tbatch-1024 \
-	  --hyperparams '{"transition_batch_size": 1024, "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	  --hyperparams '{$(D_OLD), "transition_batch_size": 1024, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.zip \
 	  --env MountainToyCar-v1 --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-weak-tbatch-1024-beta-lr-0.1-hgail-seed8.json
 	# T unrolled over its own mean chain, with the slow labels; then the mean chain's agreement with T's labels.
@@ -152,14 +157,14 @@ benchmark-reliability: $(STAMP)
 	# first step, on windows drawn at random; transition_horizon now adds the chain's term beside eq. (5)'s (below).
 	for horizon in 8 4; do \
 	  $(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-horizon-$$horizon-beta-lr-0.1 \
-	    --hyperparams "{\"label_tau\": 0.05, \"transition_horizon\": $$horizon, \"beta_lr\": 0.1}" || exit 1; \
+	    --hyperparams "{$(D_OLD_QUOTED), \"label_tau\": 0.05, \"transition_horizon\": $$horizon, \"beta_lr\": 0.1}" || exit 1; \
 	done
 	# Stopped after 4 seeds, then merged: benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-label-tau-0.05-horizon-8-beta-lr-0.1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-label-tau-0.05-horizon-4-beta-lr-0.1 --hyperparams \
-	  '{$(CHAIN_4), "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	  '{$(D_OLD), $(CHAIN_4), "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-label-tau-0.05-horizon-4-beta-lr-0.1 \
 	  --hyperparams '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4)}'
 	# The same on windows tiling the full batch, at commit 6553436, stopped after 4 seeds (results/probes/):
@@ -167,13 +172,13 @@ benchmark-reliability: $(STAMP)
 	# T's mean-chain term beside eq. (5)'s on every step, over tiled windows (the current transition_horizon).
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
-	    --hyperparams '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4)}' || exit 1; \
+	    --hyperparams '{$(D_OLD), $(V1_T), "initial_latent": "uniform", $(CHAIN_4)}' || exit 1; \
 	  $(RELIABILITY) --task $$task --tag=-300k-weak-label-tau-0.05-chain-4-beta-lr-0.1 --hyperparams \
-	    '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4), "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
+	    '{$(D_OLD), $(V1_T), "initial_latent": "uniform", $(CHAIN_4), "demonstrations": "demos/weak/'$$task'"}' || exit 1; \
 	done
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(RELIABILITY) --task $$task --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1 \
-	    --hyperparams '{$(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(D_OLD), $(V1_T), "initial_latent": "uniform", "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1}' || exit 1; \
 	done
 	# D's gradient penalty on the 4-step chain, stopped after 4 and 6 seeds (results/probes/): its shipped-set line with
 	# --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-gp-10 and "disc_gradient_penalty": 10.0 added, and -gp-1 with 1.0.
@@ -216,7 +221,7 @@ benchmark-reliability: $(STAMP)
 	  '{$(SETTING), $(LEAN), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-q2 \
-	  --hyperparams '{$(CHAIN_4), $(LEAN)}'
+	  --hyperparams '{$(D_OLD), $(CHAIN_4), $(LEAN)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-dq --hyperparams \
 	  '{$(V1_T), $(SETTING), $(LEAN_DQ)}'
@@ -225,7 +230,7 @@ benchmark-reliability: $(STAMP)
 	$(RELIABILITY) --task MountainToyCarContinuous-v1 --tag=-300k-weak-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-t --hyperparams \
 	  '{$(SETTING), $(LEAN_T), "demonstrations": "demos/weak/MountainToyCarContinuous-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
-	  --hyperparams '{$(CHAIN_4), $(LEAN_T)}'
+	  --hyperparams '{$(D_OLD), $(CHAIN_4), $(LEAN_T)}'
 	# Lean T with the pre-training cut as well (the CVAE 20 epochs, T 100 steps after it), stopped after 5 seeds, merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
@@ -239,14 +244,14 @@ benchmark-reliability: $(STAMP)
 	# lambda_1 at half the entry's (5 seeds); the first stopped after 6 seeds and merged.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 6 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-d-noise-0.1 \
-	  --hyperparams '{$(CHAIN_4), "disc_input_noise": 0.1}'
+	  --hyperparams '{$(D_OLD), $(CHAIN_4), "disc_input_noise": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.05 \
-	  --hyperparams '{$(CHAIN_4), "mi_coef": 0.05}'
+	  --hyperparams '{$(D_OLD), $(CHAIN_4), "mi_coef": 0.05}'
 	# A 2-step chain on the two seeds that label_tau 0.05 alone ends at 0.00.
 	for seed in 5 7; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.05-chain-2 --hyperparams '{"label_tau": 0.05, "transition_horizon": 2}' || exit 1; \
+	    --tag=-300k-label-tau-0.05-chain-2 --hyperparams '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 2}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCar-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1.json \
 	  results/MountainToyCar-v1-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.05.json --from 2e5 \
@@ -255,29 +260,29 @@ benchmark-reliability: $(STAMP)
 	# seeds and merged, and the zoo entry as it is.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1 --hyperparams \
-	  '{$(CHAIN_4), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), $(CHAIN_4), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-weak-ppo --hyperparams '{"demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  --tag=-300k-weak-ppo --hyperparams '{$(D_OLD), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	# Longer chains on it: 8 steps (3 seeds) and 16 (seeds 3 to 9 ran as benchmark run --seed S, then benchmark merge).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-8-beta-lr-0.1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	# The 16-step chain on the shipped set (stopped after 4 seeds, merged) and on the DQN's weaker set (3 seeds).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
+	  --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak/MountainToyCar-v1"}'
 	# On the shipped set: the 16-step chain's term at half weight (4 seeds); the 4-step chain with PPO's learning rate
 	# falling linearly to 0 (seeds 3, 1 and 0, then stopped; benchmark run, then merge).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 4 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-label-tau-0.05-chain-16-coef-0.5-beta-lr-0.1 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "transition_chain_coef": 0.5, "beta_lr": 0.1}'
+	  --hyperparams '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "transition_chain_coef": 0.5, "beta_lr": 0.1}'
 	for seed in 3 1 0; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr --hyperparams '{$(CHAIN_4), "learning_rate": "lin_3e-4"}' || exit 1; \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr --hyperparams '{$(D_OLD), $(CHAIN_4), "learning_rate": "lin_3e-4"}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-lin-lr
 	# T's labels from slower copies of Q, on the 4-step chain (label_tau 0.01 and 0.02, seeds 3, 1, 0) and on the 16-step
@@ -285,11 +290,11 @@ benchmark-reliability: $(STAMP)
 	for tau in 0.01 0.02; do for seed in 3 1 0; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-label-tau-$$tau-chain-4-beta-lr-0.1 \
-	    --hyperparams '{"label_tau": '$$tau', "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(D_OLD), "label_tau": '$$tau', "transition_horizon": 4, "beta_lr": 0.1}' || exit 1; \
 	done; done
 	for seed in 3 1; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.01-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.01, "transition_horizon": 16, "beta_lr": 0.1}' || exit 1; \
+	    --tag=-300k-label-tau-0.01-chain-16-beta-lr-0.1 --hyperparams '{$(D_OLD), "label_tau": 0.01, "transition_horizon": 16, "beta_lr": 0.1}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.01-chain-4-beta-lr-0.1
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.02-chain-4-beta-lr-0.1
@@ -307,20 +312,20 @@ benchmark-reliability: $(STAMP)
 	# run --seed S, then benchmark merge), the weaker PPO set's first 2 (a 10-seed command stopped after 2, merged); then
 	# on the 4- and the 16-step chain (the shipped set's seeds 1 and 3; the weaker PPO set's 0 to 4, as benchmark run,
 	# merged); and the diagnoses of three of those seeds.
-	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-mean-carry-label-tau-0.05 --hyperparams '{$(MEAN_CARRY)}'
+	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-mean-carry-label-tau-0.05 --hyperparams '{$(D_OLD), $(MEAN_CARRY)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 2 --timesteps 3e5 --workers 1 --method hgail \
-	  --tag=-300k-weak-ppo-mean-carry-label-tau-0.05 --hyperparams '{$(MEAN_CARRY), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  --tag=-300k-weak-ppo-mean-carry-label-tau-0.05 --hyperparams '{$(D_OLD), $(MEAN_CARRY), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	for chain in 4 16; do \
 	  for seed in 1 3; do \
 	    $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	      --tag=-300k-mean-carry-label-tau-0.05-chain-$$chain-beta-lr-0.1 \
-	      --hyperparams '{$(MEAN_CARRY), "transition_horizon": '$$chain', "beta_lr": 0.1}' || exit 1; \
+	      --hyperparams '{$(D_OLD), $(MEAN_CARRY), "transition_horizon": '$$chain', "beta_lr": 0.1}' || exit 1; \
 	  done; \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-mean-carry-label-tau-0.05-chain-$$chain-beta-lr-0.1 || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 5 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-ppo-mean-carry-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams \
-	  '{$(MEAN_CARRY), "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), $(MEAN_CARRY), "transition_horizon": 16, "beta_lr": 0.1, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	for run in mean-carry-label-tau-0.05-hgail-seed1 mean-carry-label-tau-0.05-hgail-seed6 mean-carry-label-tau-0.05-chain-4-beta-lr-0.1-hgail-seed3; do \
 	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$run.zip --env MountainToyCar-v1 --episodes 100 \
 	    --out results/diagnose/MountainToyCar-v1-300k-$$run.json || exit 1; \
@@ -329,22 +334,22 @@ benchmark-reliability: $(STAMP)
 	# at 0.2, I_c at 1 nat, the learned reward divided by its running std, and the MI reward by Q_bar (with the 0.02
 	# labels as well).
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
-	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-lin-0.1 --hyperparams '{$(CHAIN_4), "mi_coef": "lin_0.1"}'
+	  --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-lin-0.1 --hyperparams '{$(D_OLD), $(CHAIN_4), "mi_coef": "lin_0.1"}'
 	for seed in 3 1; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.2 --hyperparams '{$(CHAIN_4), "mi_coef": 0.2}' || exit 1; \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-0.2 --hyperparams '{$(D_OLD), $(CHAIN_4), "mi_coef": 0.2}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-kl-1 --hyperparams '{$(CHAIN_4), "kl_limit": 1.0}' || exit 1; \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-kl-1 --hyperparams '{$(D_OLD), $(CHAIN_4), "kl_limit": 1.0}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-reward-norm \
-	    --hyperparams '{$(CHAIN_4), "normalize_learned_reward": true}' || exit 1; \
+	    --hyperparams '{$(D_OLD), $(CHAIN_4), "normalize_learned_reward": true}' || exit 1; \
 	done
 	for seed in 3 1; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-labeller --hyperparams '{$(CHAIN_4), "mi_reward_labeller": true}' || exit 1; \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-mi-labeller --hyperparams '{$(D_OLD), $(CHAIN_4), "mi_reward_labeller": true}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-label-tau-0.02-chain-4-beta-lr-0.1-mi-labeller \
-	    --hyperparams '{"label_tau": 0.02, "transition_horizon": 4, "beta_lr": 0.1, "mi_reward_labeller": true}' || exit 1; \
+	    --hyperparams '{$(D_OLD), "label_tau": 0.02, "transition_horizon": 4, "beta_lr": 0.1, "mi_reward_labeller": true}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.02-chain-4-beta-lr-0.1-mi-labeller
 	for tag in mi-lin-0.1 mi-0.2 kl-1 reward-norm mi-labeller; do \
@@ -354,13 +359,13 @@ benchmark-reliability: $(STAMP)
 	# normalised; lambda_1 annealed to 0.
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-mi-labeller --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "mi_reward_labeller": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "mi_reward_labeller": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-reward-norm --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "normalize_learned_reward": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "normalize_learned_reward": true, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 1 --timesteps 3e5 \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-mi-lin-0.1 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "mi_coef": "lin_0.1", "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "mi_coef": "lin_0.1", "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	for tag in mi-labeller reward-norm mi-lin-0.1; do \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-$$tag || exit 1; \
 	done
@@ -369,43 +374,43 @@ benchmark-reliability: $(STAMP)
 	# the weaker PPO set (10 seeds) and on the shipped set's seeds 3 and 1 (merged).
 	for seed in 3 1 0 2 4 5 6 7 8 9; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5 --hyperparams '{$(CHAIN_4), "latent_temperature": 0.5}' || exit 1; \
+	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5 --hyperparams '{$(D_OLD), $(CHAIN_4), "latent_temperature": 0.5}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --workers 1 --method hgail \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5 --hyperparams \
-	  '{$(CHAIN_4), "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), $(CHAIN_4), "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	$(RELIABILITY) --task MountainToyCar-v1 --tag=-300k-weak-ppo-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.5 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	for seed in 3 1; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.5 \
-	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.5}' || exit 1; \
+	    --hyperparams '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.5}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.5
 	# The 8-step chain at t = 0.5 on both sets (seeds 3 and 1 of the shipped set, 1 and 0 of the weaker PPO set; merged).
 	for seed in 3 1; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 \
-	    --hyperparams '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "latent_temperature": 0.5}' || exit 1; \
+	    --hyperparams '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "latent_temperature": 0.5}' || exit 1; \
 	done
 	for seed in 1 0; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-weak-ppo-label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 --hyperparams \
-	    '{"label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	    '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "latent_temperature": 0.5, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
 	done
 	# t = 0.25 carrying each set's chain to the other set, one seed each.
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
 	  --tag=-300k-label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.25 \
-	  --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.25}'
+	  --hyperparams '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1, "latent_temperature": 0.25}'
 	$(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 0 --timesteps 3e5 \
 	  --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.25 --hyperparams \
-	  '{"label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "latent_temperature": 0.25, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
+	  '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1, "latent_temperature": 0.25, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}'
 	# The shipped set's setting at t = 0.5 on the DQN's weaker set (stopped after 6 seeds).
 	for seed in 0 1 2 3 4 5; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-weak-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5 --hyperparams \
-	    '{$(CHAIN_4), "latent_temperature": 0.5, "demonstrations": "demos/weak/MountainToyCar-v1"}' || exit 1; \
+	    '{$(D_OLD), $(CHAIN_4), "latent_temperature": 0.5, "demonstrations": "demos/weak/MountainToyCar-v1"}' || exit 1; \
 	done
 	for tag in label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 weak-ppo-label-tau-0.05-chain-8-beta-lr-0.1-temperature-0.5 \
 	  label-tau-0.05-chain-16-beta-lr-0.1-temperature-0.25 weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.25 \
@@ -415,7 +420,8 @@ benchmark-reliability: $(STAMP)
 	# T's pre-training along 16 or 8 steps of its chain (pretrain_transition_horizon) with the 4-step chain in training,
 	# then with the 0.02 labels (t = 0.5, 0.25; then the 8-step chain in training), the 0.03 labels, and the 0.05 labels
 	# at t = 0.25: seed 3 of the shipped set and seed 0 of the weaker PPO set each (merged). Then more seeds of the
-	# first (shipped 1 and 6, PPO set 1 to 3; stopped there), and the spread of temperatures, 10 seeds on each set.
+	# first (shipped 1 and 6, PPO set 1 to 3; stopped there), and the spread of temperatures, 10 seeds on each of the
+	# three sets (the discrete car's zoo entry now; the runs give its list per env, the same draws on 8 envs).
 	for run in "0.05 4 0.5 16" "0.05 4 0.5 8" "0.02 4 0.5 16" "0.02 4 0.25 16" "0.02 8 0.5 16" "0.03 4 0.5 16" \
 	  "0.05 4 0.25 16"; do \
 	  set -- $$run; tag=label-tau-$$1-chain-$$2-beta-lr-0.1-temperature-$$3-pretrain-chain-$$4; \
@@ -450,17 +456,25 @@ benchmark-reliability: $(STAMP)
 	    --tag=-300k-weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
 	    --hyperparams '{$(SPREAD), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
 	done
+	for seed in 0 1 2 3 4 5 6 7 8 9; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
+	    --hyperparams '{$(SPREAD), "demonstrations": "demos/weak/MountainToyCar-v1"}' || exit 1; \
+	done
 	for tag in label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
-	  weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16; do \
+	  weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
+	  weak-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16; do \
 	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-300k-$$tag || exit 1; \
 	done
 	$(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-label-tau-0.02-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16-hgail-seed3.zip \
 	  --env MountainToyCar-v1 --episodes 100 \
 	  --out results/diagnose/MountainToyCar-v1-300k-label-tau-0.02-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16-hgail-seed3.json
-	for tag in label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 \
-	  label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16; do \
-	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$tag-hgail-seed3.zip --env MountainToyCar-v1 \
-	    --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-$$tag-hgail-seed3.json || exit 1; \
+	for run in label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16-hgail-seed3 \
+	  label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-hgail-seed3 \
+	  label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-hgail-seed2 \
+	  weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-hgail-seed5; do \
+	  $(PY) -m sb3_hgail.diagnose results/models/MountainToyCar-v1-300k-$$run.zip --env MountainToyCar-v1 \
+	    --episodes 100 --out results/diagnose/MountainToyCar-v1-300k-$$run.json || exit 1; \
 	done
 	$(PY) -m sb3_hgail.log_means results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start.json \
 	  $(foreach run,lean lean-q2 lean-t lean-dq,results/MountainToyCarContinuous-v1-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-$(run).json) --from 2e5 \
@@ -484,15 +498,15 @@ benchmark-reliability: $(STAMP)
 	$(COST_PAIR) --tag=-cost-300k-label-tau-0.05-chain-8-beta-lr-0.1-zero-start-lean-tp --hyperparams \
 	  '{$(SETTING), $(LEAN_TP)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-2 --hyperparams '{$(CHAIN_4)}'
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-2 --hyperparams '{$(D_OLD), $(CHAIN_4)}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-lean-t \
-	  --hyperparams '{$(CHAIN_4), $(LEAN_T)}'
+	  --hyperparams '{$(D_OLD), $(CHAIN_4), $(LEAN_T)}'
 	# The 16-step chain, then the 4-step chain again, in one hour.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	  --tag=-cost-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{"label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
+	  --tag=-cost-300k-label-tau-0.05-chain-16-beta-lr-0.1 --hyperparams '{$(D_OLD), "label_tau": 0.05, "transition_horizon": 16, "beta_lr": 0.1}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-3 --hyperparams '{$(CHAIN_4)}'
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-repeat-3 --hyperparams '{$(D_OLD), $(CHAIN_4)}'
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost/lean-t \
 	  --hyperparams '{$(SETTING), $(LEAN_T)}'
 	# After the overhead cuts (LeanAdam, the draw, the wrapper's records, GAE once), pair after pair in three sittings; the
@@ -502,7 +516,10 @@ benchmark-reliability: $(STAMP)
 	    --hyperparams '{$(SETTING), $(LEAN_T)}' || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-less-overhead --hyperparams '{$(CHAIN_4)}'
+	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-less-overhead --hyperparams '{$(D_OLD), $(CHAIN_4)}'
+	# The discrete car's zoo entry now (the spread of temperatures), side by side with PPO, nothing else running.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-spread
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  demos/experts/MountainToyCarFullState-v1-dqn.zip \
@@ -522,13 +539,13 @@ benchmark-reliability: $(STAMP)
 	done
 	for task in MountainToyCar-v1 MountainToyCarContinuous-v1; do \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	    --tag=-cost-300k --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}' || exit 1; \
+	    --tag=-cost-300k --hyperparams '{$(D_OLD), $(V1_CHAIN), $(V1_T), "beta_lr": 0.01}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k-tbatch-1024-beta-lr-0.1 \
-	    --hyperparams '{$(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
+	    --hyperparams '{$(D_OLD), $(V1_CHAIN), "transition_steps": 5, "pretrain_transition_steps": 1000, "transition_batch_size": 1024, "beta_lr": 0.1}' || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark --task $$task --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	    --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1 \
-	    --hyperparams '{$(V1_T), "initial_latent": "uniform", $(CHAIN_4)}' || exit 1; \
+	    --hyperparams '{$(D_OLD), $(V1_T), "initial_latent": "uniform", $(CHAIN_4)}' || exit 1; \
 	done
 	# Where the cost goes: the two cars' profiles side by side, as committed (results/cost/).
 	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost & \

@@ -171,22 +171,24 @@ def test_one_temperature_per_env_scales_that_env_s_draws_and_their_density(toy_c
     np.testing.assert_allclose(alone - means[:1], 0.25 * (latents[:1] - means[:1]), rtol=1e-4, atol=1e-6)
 
 
-def test_a_list_of_temperatures_needs_positive_numbers_and_envs_in_equal_blocks(toy_car_demos):
+def test_a_list_of_temperatures_needs_positive_numbers_and_warns_with_fewer_envs(toy_car_demos):
     with pytest.raises(ValueError, match=r"latent_temperature\[1\] must be a finite number > 0, got 0"):
         tiny_model(demos=toy_car_demos, latent_temperature=[0.5, 0])
-    model = tiny_model(make_vec_env("MountainToyCar-v1", n_envs=4, seed=0), toy_car_demos, latent_temperature=[0.5] * 3)
-    with pytest.raises(ValueError, match=r"has 3 values, so the envs must split into that many equal blocks, but there are 4"):
+    model = tiny_model(demos=toy_car_demos, latent_temperature=[0.5, 0.1])  # one env
+    with pytest.warns(UserWarning, match=r"has 2 values but there are only 1 envs: they draw at \[0.5\]"):
         model.learn(64)
 
 
-def test_a_list_of_temperatures_is_spread_over_the_envs_in_equal_blocks(toy_car_demos):
-    model = tiny_model(make_vec_env("MountainToyCar-v1", n_envs=4, seed=0), toy_car_demos, latent_temperature=[0.5, 0.1])
-    assert np.array_equal(model._rollout_temperature(), np.float32([0.5, 0.5, 0.1, 0.1]))
+@pytest.mark.parametrize("n_envs, expected", [(4, [0.5, 0.5, 0.1, 0.1]), (3, [0.5, 0.5, 0.1]), (2, [0.5, 0.1])])
+def test_a_list_of_temperatures_is_spread_over_the_envs_in_blocks(toy_car_demos, n_envs, expected):
+    env = make_vec_env("MountainToyCar-v1", n_envs=n_envs, seed=0)
+    model = tiny_model(env, toy_car_demos, latent_temperature=[0.5, 0.1])
+    assert np.array_equal(model._rollout_temperature(), np.float32(expected))
     seen = []
     draw = model.transition.draw_latents
     model.transition.draw_latents = lambda *args: seen.append(args[-1]) or draw(*args)
     model.learn(64)
-    assert any(np.array_equal(t, np.float32([0.5, 0.5, 0.1, 0.1])) for t in seen if np.ndim(t))
+    assert any(np.array_equal(t, np.float32(expected)) for t in seen if np.ndim(t))
 
 
 def counting_transition(model):

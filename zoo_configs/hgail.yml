@@ -19,6 +19,16 @@ MountainToyCar-v1:
   latent_dim: 1
   mi_coef: 0.1
   kl_limit: 2.0
+  # The setting that the reliability runs support (docs/benchmarks.md, "Reliability"): T's labels from a slow copy of
+  # Q, T fitted along 4 steps of its own mean chain beside eq. (5) and pre-trained along 16, the faster dual step, and
+  # the training rollouts' latents drawn at half T's noise in the first half of the envs and a tenth of it in the
+  # other half, so that the policy also trains on latents close to T's mean chain, which deterministic acting follows.
+  # 10 seeds at 300k per demonstration set (the shipped one, the weaker PPO expert's): see the docs for each seed.
+  label_tau: 0.03
+  transition_horizon: 4
+  pretrain_transition_horizon: 16
+  beta_lr: 0.1
+  latent_temperature: [0.5, 0.1]
   transition_steps: 5
   pretrain_epochs: 50
   pretrain_kl_coef: 0.1

@@ -203,10 +203,10 @@ class HierGAIL(PPO):
     :param latent_temperature: the scale of the noise of the latents drawn in the training rollouts, c_t = mean +
         temperature * std * noise, with its log-density recorded for w_t (1: draws from T itself, the paper; below 1,
         training acts closer to T's mean chain, which deterministic acting follows); a number, a schedule, or a list
-        of numbers spread over the envs in equal blocks (``[0.5, 0.1]`` on 8 envs: 0.5 in the first four, 0.1 in the
-        others; a spread of noise levels, so that the policy also trains on latents close to T's mean chain), set on
-        the wrapper before each rollout (the latents of the reset before the first one, and
-        ``predict``'s stochastic acting, draw from T itself)
+        of numbers spread over the envs in blocks as equal as their number allows (``[0.5, 0.1]`` on 8 envs: 0.5 in the
+        first four, 0.1 in the others; on one env, 0.5 alone, with a warning), a spread of noise levels, so that the
+        policy also trains on latents close to T's mean chain; set on the wrapper before each rollout (the latents of
+        the reset before the first one, and ``predict``'s stochastic acting, draw from T itself)
     :param normalize_learned_reward: divide the learned reward by the running std of all learned rewards so far
         (SB3's ``RunningMeanStd``, saved with the model), so that the value function's targets keep one scale while
         D and Q move; the mean is not taken off, since the reward's sign is what makes an episode's length pay or cost
@@ -400,10 +400,11 @@ class HierGAIL(PPO):
                     f"{name}={horizon} is longer than the demonstrations "
                     f"({len(self.expert.observations)} steps): T cannot be unrolled over them; pass at most that many"
                 )
-        if isinstance(self.latent_temperature, list | tuple) and self.n_envs % len(self.latent_temperature):
-            raise ValueError(
-                f"latent_temperature has {len(self.latent_temperature)} values, so the envs must split into that many "
-                f"equal blocks, but there are {self.n_envs} envs"
+        if isinstance(self.latent_temperature, list | tuple) and self.n_envs < len(self.latent_temperature):
+            warnings.warn(
+                f"latent_temperature has {len(self.latent_temperature)} values but there are only {self.n_envs} envs: "
+                f"they draw at {self._rollout_temperature().tolist()}",
+                stacklevel=5,
             )
         if self.pretrain_epochs > 0 and not self.pretrained:
             vec_normalize = self.get_vec_normalize_env()
@@ -611,7 +612,7 @@ class HierGAIL(PPO):
         if not isinstance(self.latent_temperature, list | tuple):
             return self.current("latent_temperature")
         values = np.asarray(self.latent_temperature, dtype=np.float32)
-        return np.repeat(values, self.n_envs // len(values))
+        return values[np.arange(self.n_envs) * len(values) // self.n_envs]
 
     def current(self, name: str) -> float:
         """A hyperparameter of :data:`SCHEDULES` at this point of training: its value, or its schedule's at the
