@@ -548,7 +548,7 @@ benchmark-reliability: $(STAMP)
 	    --hyperparams '{$(D_OLD), $(V1_T), "initial_latent": "uniform", $(CHAIN_4)}' || exit 1; \
 	done
 	# Where the cost goes: the two cars' profiles side by side, as committed (results/cost/).
-	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost & \
+	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost --hyperparams '{$(D_OLD)}' & \
 	$(PY) -m sb3_hgail.cost --task MountainToyCarContinuous-v1 --timesteps 3e5 --out results/cost --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'; \
 	status=$$?; wait $$! && exit $$status
 

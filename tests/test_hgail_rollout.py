@@ -16,7 +16,7 @@ from test_hgail import tiny_model
 from torch.distributions import Independent, Normal
 
 import sb3_hgail.hgail.hgail as hgail_module
-from sb3_hgail import HierGAIL
+from sb3_hgail import HierGAIL, TaskTransitionVecEnv
 from sb3_hgail.hgail.losses import posterior_loss
 from sb3_hgail.hgail.networks import TaskTransitionModel
 
@@ -189,6 +189,36 @@ def test_a_list_of_temperatures_is_spread_over_the_envs_in_blocks(toy_car_demos,
     model.transition.draw_latents = lambda *args: seen.append(args[-1]) or draw(*args)
     model.learn(64)
     assert any(np.array_equal(t, np.float32(expected)) for t in seen if np.ndim(t))
+
+
+class TemperatureSteps(TaskTransitionModel):
+    """c_t = c_{t-1} + the temperature of the row's env: each latent tells which temperature drew it."""
+
+    def draw_latents(self, previous_latents, observations, deterministic, rng, temperature=1.0):
+        latents = previous_latents + np.reshape(np.asarray(temperature, dtype=np.float32), (-1, 1))
+        return latents, np.zeros(len(latents), dtype=np.float32), latents
+
+
+def test_each_env_s_terminal_latent_is_drawn_at_that_env_s_temperature():
+    venv = DummyVecEnv([lambda: gym.make("MountainToyCar-v1", max_episode_steps=5)] * 2)
+    env = TaskTransitionVecEnv(venv, latent_dim=1, initial_latent="zero")
+    env.transition, env.temperature = TemperatureSteps(1, 1, [4]), np.float32([1.0, 0.25])
+    env.reset()
+    for _ in range(5):
+        _, _, dones, infos = env.step(np.array([1, 1]))
+    assert dones.all()  # the time limit, with a terminal observation and its latent: 6 steps of each temperature
+    assert [info["terminal_observation"][-1] for info in infos] == pytest.approx([6.0, 1.5])
+
+
+def test_a_list_of_temperatures_and_the_pretraining_chain_are_saved_and_loaded(toy_car_demos, tmp_path):
+    env = make_vec_env("MountainToyCar-v1", n_envs=2, seed=0)
+    model = tiny_model(env, toy_car_demos, latent_temperature=[0.5, 0.1], pretrain_transition_horizon=3)
+    model.save(tmp_path / "model.zip")
+    loaded = HierGAIL.load(tmp_path / "model.zip", env=make_vec_env("MountainToyCar-v1", n_envs=2, seed=0))
+    assert loaded.latent_temperature == [0.5, 0.1] and loaded.pretrain_transition_horizon == 3
+    assert np.array_equal(loaded._rollout_temperature(), np.float32([0.5, 0.1]))
+    with pytest.raises(ValueError, match=r"latent_temperature must be a number, a schedule or a list of numbers, got \[\]"):
+        tiny_model(demos=toy_car_demos, latent_temperature=[])
 
 
 def counting_transition(model):

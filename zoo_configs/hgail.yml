@@ -23,7 +23,8 @@ MountainToyCar-v1:
   # Q, T fitted along 4 steps of its own mean chain beside eq. (5) and pre-trained along 16, the faster dual step, and
   # the training rollouts' latents drawn at half T's noise in the first half of the envs and a tenth of it in the
   # other half, so that the policy also trains on latents close to T's mean chain, which deterministic acting follows.
-  # 10 seeds at 300k per demonstration set (the shipped one, the weaker PPO expert's): see the docs for each seed.
+  # 10 seeds at 300k per demonstration set: 9 of 10 at success 0.98 or more on the shipped set and the weaker PPO
+  # expert's, 2 of 10 on the weaker DQN expert's (which fails from the lowest starts); see the docs for each seed.
   label_tau: 0.03
   transition_horizon: 4
   pretrain_transition_horizon: 16

@@ -271,6 +271,10 @@ class HierGAIL(PPO):
         check_hyperparameters(arguments, {k: v for k, v in HYPERPARAMETER_RANGES.items() if k not in skipped})
         for name in scheduled:
             check_schedule(name, arguments[name], HYPERPARAMETER_RANGES[name])
+        if per_env and not latent_temperature:
+            raise ValueError(
+                f"latent_temperature must be a number, a schedule or a list of numbers, got {latent_temperature!r}"
+            )
         for i, value in enumerate(latent_temperature if per_env else []):
             check_range(f"latent_temperature[{i}]", value, HYPERPARAMETER_RANGES["latent_temperature"])
         if aux_net_arch is not None:
