@@ -266,17 +266,18 @@ class HierGAIL(PPO):
         # All arguments are in locals() here, before anything else is defined; a schedule is checked by its values.
         arguments = dict(locals())
         scheduled = [name for name in SCHEDULES if callable(arguments[name])]
-        per_env = ["latent_temperature"] if isinstance(latent_temperature, list | tuple) else []
-        skipped = scheduled + per_env
+        listed = isinstance(latent_temperature, list | tuple)  # one temperature per block of envs, checked one by one
+        skipped = scheduled + (["latent_temperature"] if listed else [])
         check_hyperparameters(arguments, {k: v for k, v in HYPERPARAMETER_RANGES.items() if k not in skipped})
         for name in scheduled:
             check_schedule(name, arguments[name], HYPERPARAMETER_RANGES[name])
-        if per_env and not latent_temperature:
-            raise ValueError(
-                f"latent_temperature must be a number, a schedule or a list of numbers, got {latent_temperature!r}"
-            )
-        for i, value in enumerate(latent_temperature if per_env else []):
-            check_range(f"latent_temperature[{i}]", value, HYPERPARAMETER_RANGES["latent_temperature"])
+        if listed:
+            if not latent_temperature:
+                raise ValueError(
+                    f"latent_temperature must be a number, a schedule or a list of numbers, got {latent_temperature!r}"
+                )
+            for i, value in enumerate(latent_temperature):
+                check_range(f"latent_temperature[{i}]", value, HYPERPARAMETER_RANGES["latent_temperature"])
         if aux_net_arch is not None:
             check_layer_sizes("aux_net_arch", aux_net_arch)
         self.latent_dim = int(latent_dim)

@@ -107,7 +107,7 @@ class TaskTransitionModel(GaussianHead):
         noise = np.zeros_like(mean) if deterministic else rng.standard_normal(mean.shape).astype(np.float32)
         # The Gaussian's log-density at mean + std * noise.
         log_probs = (-0.5 * noise**2 - log_std).sum(axis=1) - 0.5 * d * LOG_2PI
-        if np.ndim(temperature) > 0:
+        if np.ndim(temperature) > 0:  # one per row; the scalar branch keeps its float64 log, as runs at one t had it
             scale = np.asarray(temperature, dtype=np.float32)
             noise, log_probs = scale[:, None] * noise, log_probs - d * np.log(scale)
         elif temperature != 1.0:
