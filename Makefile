@@ -53,12 +53,13 @@ clean:
 # took the setting on lean T: the runs made before then pin what they ran at, the entry's old chain and T's full
 # updates (V1_CHAIN, V1_T: the constructor's defaults, and the discrete car's then, where a loop runs both cars).
 V1_CHAIN := "initial_latent": "uniform", "label_tau": 1.0, "transition_horizon": 1
-# The discrete car's zoo entry took its setting (SPREAD, below) after all of its other runs: each of those pins what it
-# ran at, the constructor's defaults, first among its hyperparameters so that its own keys override them (D_OLD; in
-# double quotes D_OLD_QUOTED).
-D_OLD := "label_tau": 1.0, "transition_horizon": 1, "beta_lr": 0.01, "latent_temperature": 1.0, "pretrain_transition_horizon": null
-D_OLD_QUOTED := \"label_tau\": 1.0, \"transition_horizon\": 1, \"beta_lr\": 0.01, \"latent_temperature\": 1.0, \"pretrain_transition_horizon\": null
 V1_T := "transition_steps": 5, "transition_batch_size": null, "pretrain_transition_steps": 1000
+# The discrete car's zoo entry took the spread (SPREAD, below) after all of its other runs: each of those pins what it
+# ran at, the constructor's defaults, first among its hyperparameters so that its own keys override them (D_OLD; in
+# double quotes D_OLD_QUOTED). Then it took the spread on lean T (LEAN_T, below): the runs before, the spread's among
+# them, pin T's full updates too (V1_T, in D_OLD).
+D_OLD := "label_tau": 1.0, "transition_horizon": 1, "beta_lr": 0.01, "latent_temperature": 1.0, "pretrain_transition_horizon": null, $(V1_T)
+D_OLD_QUOTED := \"label_tau\": 1.0, \"transition_horizon\": 1, \"beta_lr\": 0.01, \"latent_temperature\": 1.0, \"pretrain_transition_horizon\": null, \"transition_steps\": 5, \"transition_batch_size\": null, \"pretrain_transition_steps\": 1000
 # The continuous car's setting (its zoo entry now, with lean T): c_{-1} = 0, slow labels, the 8-step chain.
 SETTING := "label_tau": 0.05, "transition_horizon": 8, "beta_lr": 0.1, "initial_latent": "zero"
 # The discrete car's best shipped-set setting before the cooler draws (latent_temperature): the slow labels, T along 4
@@ -67,6 +68,8 @@ CHAIN_4 := "label_tau": 0.05, "transition_horizon": 4, "beta_lr": 0.1
 # The discrete car's setting with T pre-trained along 16 steps of its chain, the 0.03 labels and the rollouts' latents
 # drawn at half T's noise in four envs and a tenth of it in the other four.
 SPREAD := "label_tau": 0.03, "transition_horizon": 4, "beta_lr": 0.1, "latent_temperature": [0.5, 0.5, 0.5, 0.5, 0.1, 0.1, 0.1, 0.1], "pretrain_transition_horizon": 16
+# More envs near T's mean chain: four at half T's noise, two at a tenth of it and two at a twentieth.
+TEMP_4 := "latent_temperature": [0.5, 0.5, 0.1, 0.05]
 # T reading its own mean of the step before, with the slow labels (the discrete car's probes).
 MEAN_CARRY := "previous_latent": "mean", "label_tau": 0.05
 benchmark: $(STAMP)
@@ -425,7 +428,7 @@ benchmark-reliability: $(STAMP)
 	for run in "0.05 4 0.5 16" "0.05 4 0.5 8" "0.02 4 0.5 16" "0.02 4 0.25 16" "0.02 8 0.5 16" "0.03 4 0.5 16" \
 	  "0.05 4 0.25 16"; do \
 	  set -- $$run; tag=label-tau-$$1-chain-$$2-beta-lr-0.1-temperature-$$3-pretrain-chain-$$4; \
-	  setting='"label_tau": '$$1', "transition_horizon": '$$2', "beta_lr": 0.1, "latent_temperature": '$$3', "pretrain_transition_horizon": '$$4; \
+	  setting='$(V1_T), "label_tau": '$$1', "transition_horizon": '$$2', "beta_lr": 0.1, "latent_temperature": '$$3', "pretrain_transition_horizon": '$$4; \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 3 --timesteps 3e5 \
 	    --tag=-300k-$$tag --hyperparams "{$$setting}" || exit 1; \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed 0 --timesteps 3e5 \
@@ -436,12 +439,12 @@ benchmark-reliability: $(STAMP)
 	for seed in 1 6; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 \
-	    --hyperparams '{$(CHAIN_4), "latent_temperature": 0.5, "pretrain_transition_horizon": 16}' || exit 1; \
+	    --hyperparams '{$(V1_T), $(CHAIN_4), "latent_temperature": 0.5, "pretrain_transition_horizon": 16}' || exit 1; \
 	done
 	for seed in 1 2 3; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 --hyperparams \
-	    '{$(CHAIN_4), "latent_temperature": 0.5, "pretrain_transition_horizon": 16, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	    '{$(V1_T), $(CHAIN_4), "latent_temperature": 0.5, "pretrain_transition_horizon": 16, "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
 	done
 	for tag in label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16 \
 	  weak-ppo-label-tau-0.05-chain-4-beta-lr-0.1-temperature-0.5-pretrain-chain-16; do \
@@ -449,17 +452,17 @@ benchmark-reliability: $(STAMP)
 	done
 	for seed in 3 1 6 0 2 4 5 7 8 9; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
-	    --tag=-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 --hyperparams '{$(SPREAD)}' || exit 1; \
+	    --tag=-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 --hyperparams '{$(V1_T), $(SPREAD)}' || exit 1; \
 	done
 	for seed in 0 2 1 3 4 5 6 7 8 9; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
-	    --hyperparams '{$(SPREAD), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	    --hyperparams '{$(V1_T), $(SPREAD), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
 	done
 	for seed in 0 1 2 3 4 5 6 7 8 9; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
 	    --tag=-300k-weak-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
-	    --hyperparams '{$(SPREAD), "demonstrations": "demos/weak/MountainToyCar-v1"}' || exit 1; \
+	    --hyperparams '{$(V1_T), $(SPREAD), "demonstrations": "demos/weak/MountainToyCar-v1"}' || exit 1; \
 	done
 	for tag in label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
 	  weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16 \
@@ -517,9 +520,57 @@ benchmark-reliability: $(STAMP)
 	done
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-label-tau-0.05-chain-4-beta-lr-0.1-less-overhead --hyperparams '{$(D_OLD), $(CHAIN_4)}'
-	# The discrete car's zoo entry now (the spread of temperatures), side by side with PPO, nothing else running.
+	# The discrete car's zoo entry then (the spread of temperatures), side by side with PPO, nothing else running.
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
-	  --tag=-cost-300k-spread
+	  --tag=-cost-300k-spread --hyperparams '{$(V1_T)}'
+	# The spread's misses: more envs near T's mean chain (TEMP_4) on the three seeds that miss and the two hardest; then
+	# lean T on the spread, on 10 seeds of each set (the shipped and the PPO set's runs one after the other, seed by seed),
+	# the two together (stopped after 6 seeds of each), and lean T on the DQN's weaker set (two at a time).
+	for seed in 0 2 3; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.5-0.1-0.05-pretrain-chain-16 --hyperparams '{$(V1_T), $(TEMP_4)}' || exit 1; \
+	done
+	for seed in 5 0; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.5-0.1-0.05-pretrain-chain-16 \
+	    --hyperparams '{$(V1_T), $(TEMP_4), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	done
+	for seed in 0 1 2 3 4 5 6 7 8 9; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-lean-t --hyperparams '{$(LEAN_T)}' || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-lean-t \
+	    --hyperparams '{$(LEAN_T), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	done
+	for seed in 0 5 2 1 3 4; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-ppo-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.5-0.1-0.05-pretrain-chain-16-lean-t \
+	    --hyperparams '{$(TEMP_4), $(LEAN_T), "demonstrations": "demos/weak-ppo/MountainToyCar-v1"}' || exit 1; \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.5-0.1-0.05-pretrain-chain-16-lean-t \
+	    --hyperparams '{$(TEMP_4), $(LEAN_T)}' || exit 1; \
+	done
+	for seed in 0 1 2 3 4 5 6 7 8 9; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 3e5 \
+	    --tag=-300k-weak-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-lean-t \
+	    --hyperparams '{$(LEAN_T), "demonstrations": "demos/weak/MountainToyCar-v1"}' || exit 1; \
+	done
+	for tag in $(foreach set,- -weak-ppo-,300k$(set)label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.5-0.1-0.05-pretrain-chain-16 \
+	  300k$(set)label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.5-0.1-0.05-pretrain-chain-16-lean-t) \
+	  $(foreach set,- -weak-ppo- -weak-,300k$(set)label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-lean-t); do \
+	  $(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-$$tag || exit 1; \
+	done
+	# Their cost (the zoo entry now, then the spread with T's full updates, twice in turn), nothing else running.
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-spread-lean-t
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-spread-repeat-2 --hyperparams '{$(V1_T)}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-spread-lean-t-repeat-2
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
+	  --tag=-cost-300k-spread-repeat-3 --hyperparams '{$(V1_T)}'
+	# Where the entry's time goes (one process, HierGAIL then PPO, nothing else running; results/cost/spread-lean-t/).
+	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost/spread-lean-t
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  demos/experts/MountainToyCarFullState-v1-dqn.zip \

@@ -14,7 +14,7 @@ import torch as th
 
 TASK = "MountainToyCar-v1"
 # The reliability runs' budget: 300k steps solve the task on seed 0 at the zoo entry's setting (results/runs/,
-# MountainToyCar-v1-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-hgail-seed0.json).
+# MountainToyCar-v1-300k-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-lean-t-hgail-seed0.json).
 DEMO_TIMESTEPS = 300_000
 
 

@@ -108,12 +108,13 @@ def test_config_has_every_task_in_rl_zoo_format():
 def test_toy_car_entries_keep_the_measured_values():
     # The continuous car's own measured values: its dual step, then its setting on lean T (10 seeds per
     # demonstration set at 300k, 10 on the shipped set at 1M); the discrete car's setting with the spread of
-    # temperatures (10 seeds on each of its three demonstration sets at 300k; docs/benchmarks.md, "Reliability").
+    # temperatures, on lean T too (10 seeds on each of its three demonstration sets at 300k; docs/benchmarks.md,
+    # "Reliability").
     setting = {"initial_latent": "zero", "label_tau": 0.05, "transition_horizon": 8}
     lean_t = {"transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 300}
     spread = {"label_tau": 0.03, "transition_horizon": 4, "pretrain_transition_horizon": 16, "beta_lr": 0.1}
     own = {
-        "MountainToyCar-v1": {**spread, "latent_temperature": [0.5, 0.1]},
+        "MountainToyCar-v1": {**spread, "latent_temperature": [0.5, 0.1], **lean_t},
         "MountainToyCarContinuous-v1": {"beta_lr": 0.1, **setting, **lean_t},
     }
     for task in TOY_CARS:

@@ -20,18 +20,23 @@ MountainToyCar-v1:
   mi_coef: 0.1
   kl_limit: 2.0
   # The setting that the reliability runs support (docs/benchmarks.md, "Reliability"): T's labels from a slow copy of
-  # Q, T fitted along 4 steps of its own mean chain beside eq. (5) and pre-trained along 16, the faster dual step, and
+  # Q, T fitted along 4 steps of its own mean chain beside eq. (5) and pre-trained along 16, the faster dual step,
   # the training rollouts' latents drawn at half T's noise in the first half of the envs and a tenth of it in the
-  # other half, so that the policy also trains on latents close to T's mean chain, which deterministic acting follows.
-  # 10 seeds at 300k per demonstration set: 9 of 10 at success 0.98 or more on the shipped set and the weaker PPO
-  # expert's, 2 of 10 on the weaker DQN expert's (which fails from the lowest starts); see the docs for each seed.
+  # other half, so that the policy also trains on latents close to T's mean chain, which deterministic acting follows,
+  # and T's lean updates (2 steps a rollout on 1024 demonstration steps, 300 after the CVAE). 10 seeds at 300k per
+  # demonstration set: all 10 at success 0.98 or more and holding on the shipped set and the weaker PPO expert's,
+  # 6 of 10 (9 holding) on the weaker DQN expert's (which fails from the lowest starts), at sub-task accuracy 0.58,
+  # 0.63 and 0.77: on the shipped set the latent follows the sub-task less than with T's full updates (0.66). See the
+  # docs for each seed.
   label_tau: 0.03
   transition_horizon: 4
   pretrain_transition_horizon: 16
   beta_lr: 0.1
   latent_temperature: [0.5, 0.1]
-  transition_steps: 5
+  transition_steps: 2
+  transition_batch_size: 1024
   pretrain_epochs: 50
+  pretrain_transition_steps: 300
   pretrain_kl_coef: 0.1
   policy_kwargs: "dict(net_arch=[64, 64])"
   # Added for the zoo commands; none of these changes what is trained.
