@@ -492,6 +492,28 @@ def test_results_and_manifests_name_the_commit_of_the_code_that_made_them(tmp_pa
     assert package_versions()["sb3-hgail-commit"].removesuffix("+dirty") == head.stdout.strip()
 
 
+def test_the_commit_is_marked_dirty_when_the_code_or_the_zoo_config_differs_from_it(tmp_path, monkeypatch):
+    import subprocess
+
+    from sb3_hgail.demos import manifest
+
+    for folder in ("sb3_hgail", "zoo_configs", "docs"):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / "file.txt").write_text("as committed")
+    git = ["git", "-C", str(tmp_path), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run([*git, "init", "-q"], check=True)
+    subprocess.run([*git, "add", "."], check=True)
+    subprocess.run([*git, "commit", "-qm", "c"], check=True)
+    monkeypatch.setattr(manifest, "CHECKOUT_DIR", tmp_path)
+    assert not manifest.source_commit().endswith("+dirty")
+    (tmp_path / "docs" / "file.txt").write_text("edited")  # text only: what is trained stays the commit's
+    assert not manifest.source_commit().endswith("+dirty")
+    for folder in ("zoo_configs", "sb3_hgail"):
+        (tmp_path / folder / "file.txt").write_text("edited")
+        assert manifest.source_commit().endswith("+dirty"), folder
+        subprocess.run([*git, "checkout", "-q", "--", folder], check=True)
+
+
 @pytest.mark.parametrize("pretrain_epochs", [1, 0])
 def test_cost_profile_times_each_part_of_hiergail_once_a_call(pretrain_epochs, tmp_path, capsys):
     from sb3_hgail.cost import main as cost_main

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from sb3_hgail.demos.experts import sha256_file
-from sb3_hgail.paths import CHECKOUT_DIR
+from sb3_hgail.paths import CHECKOUT_DIR, DATA_FOLDERS
 
 MANIFEST_SUFFIX = ".manifest.json"
 VERSIONED_PACKAGES = (
@@ -51,14 +51,17 @@ def package_versions() -> dict[str, str]:
 
 
 def source_commit() -> str | None:
-    """The checkout's git commit, with ``+dirty`` when the package's code differs from it; ``None`` outside one."""
+    """
+    The checkout's git commit, with ``+dirty`` when the package's code or data (the zoo config the benchmark reads, the
+    demonstrations) differ from it; ``None`` outside one.
+    """
     if not (CHECKOUT_DIR / ".git").exists():  # an installed wheel
         return None
     git = ["git", "-C", str(CHECKOUT_DIR)]
     try:
         commit = subprocess.run([*git, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10, check=True)
         changed = subprocess.run(
-            [*git, "status", "--porcelain", "--untracked-files=no", "--", "sb3_hgail"],
+            [*git, "status", "--porcelain", "--untracked-files=no", "--", "sb3_hgail", *DATA_FOLDERS],
             capture_output=True,
             text=True,
             timeout=10,
