@@ -73,15 +73,15 @@ TEMP_4 := "latent_temperature": [0.5, 0.5, 0.1, 0.05]
 # T reading its own mean of the step before, with the slow labels (the discrete car's probes).
 MEAN_CARRY := "previous_latent": "mean", "label_tau": 0.05
 benchmark: $(STAMP)
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 2 --timesteps 1e6 --method hgail gail --ppo --workers 2 --tag=-cost
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 2 --method hgail gail --ppo --workers 2 --tag=-cost \
 	  --hyperparams '{$(V1_CHAIN), $(V1_T), "beta_lr": 0.01}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 3 --timesteps 1e6 --method hgail bc gail cvae cvae_t2m --ppo
 	# Its HierGAIL, CVAE and CVAE+T2M rows ran again at the entry's setting on lean T (benchmark run, then merge).
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --method hgail bc gail cvae cvae_t2m --ppo --workers 1
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{$(D_OLD), "kl_limit": 1e9}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 1e6 --tag=-no-bottleneck --hyperparams '{$(D_OLD), "kl_limit": 1e9}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-no-bottleneck --hyperparams '{$(V1_CHAIN), $(V1_T), "kl_limit": 1e9}'
-	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --tag=-from-scratch --hyperparams '{$(D_OLD), "pretrain_epochs": 0}'
+	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 3 --timesteps 1e6 --tag=-from-scratch --hyperparams '{$(D_OLD), "pretrain_epochs": 0}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCarContinuous-v1 --seeds 3 --tag=-from-scratch \
 	  --hyperparams '{$(V1_CHAIN), $(V1_T), "pretrain_epochs": 0, "beta_lr": 0.01}'
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --hyperparams '{$(D_OLD)}' --seeds 3 --timesteps 5e5 --tag=-500k
@@ -569,6 +569,12 @@ benchmark-reliability: $(STAMP)
 	  --tag=-cost-300k-spread-lean-t-repeat-2
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-spread-repeat-3 --hyperparams '{$(V1_T)}'
+	# The entry at the zoo's budget then, 1M steps, 4 seeds (two at a time, then merged): it does not hold there.
+	for seed in 0 1 2 3; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 1e6 \
+	    --tag=-spread-lean-t || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-spread-lean-t
 	# Where the entry's time goes (one process, HierGAIL then PPO, nothing else running; results/cost/spread-lean-t/).
 	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost/spread-lean-t
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.

@@ -108,13 +108,13 @@ def test_config_has_every_task_in_rl_zoo_format():
 def test_toy_car_entries_keep_the_measured_values():
     # The continuous car's own measured values: its dual step, then its setting on lean T (10 seeds per
     # demonstration set at 300k, 10 on the shipped set at 1M); the discrete car's setting with the spread of
-    # temperatures, on lean T too (10 seeds on each of its three demonstration sets at 300k; docs/benchmarks.md,
-    # "Reliability").
+    # temperatures, on lean T too, at the 300k steps it holds at (10 seeds on each of its three demonstration sets;
+    # docs/benchmarks.md, "Reliability").
     setting = {"initial_latent": "zero", "label_tau": 0.05, "transition_horizon": 8}
     lean_t = {"transition_steps": 2, "transition_batch_size": 1024, "pretrain_transition_steps": 300}
     spread = {"label_tau": 0.03, "transition_horizon": 4, "pretrain_transition_horizon": 16, "beta_lr": 0.1}
     own = {
-        "MountainToyCar-v1": {**spread, "latent_temperature": [0.5, 0.1], **lean_t},
+        "MountainToyCar-v1": {**spread, "latent_temperature": [0.5, 0.1], **lean_t, "n_timesteps": 3e5},
         "MountainToyCarContinuous-v1": {"beta_lr": 0.1, **setting, **lean_t},
     }
     for task in TOY_CARS:
@@ -147,7 +147,7 @@ def test_rl_zoo_builds_hgail_from_the_toy_car_entries(tmp_path, task):
     model, saved = experiment_manager(task, tmp_path).setup_experiment()
     assert isinstance(model, HierGAIL) and model.n_envs == 8 and model.n_steps == 256 and model.latent_dim == 1
     assert model.policy_kwargs == {"net_arch": [64, 64]} and model.mi_coef == 0.1 and model.pretrain_epochs == 50
-    assert saved["n_timesteps"] == 1e6
+    assert saved["n_timesteps"] == {"MountainToyCar-v1": 3e5, "MountainToyCarContinuous-v1": 1e6}[task]
     model.env.close()
 
 
