@@ -575,6 +575,11 @@ benchmark-reliability: $(STAMP)
 	    --tag=-spread-lean-t || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-spread-lean-t
+	# From which starts the DQN's weaker set's expert and its lean-T runs reach the goal.
+	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
+	  $(foreach seed,0 1 2 3 4 5 6 7 8 9,\
+	    results/models/MountainToyCar-v1-300k-weak-label-tau-0.03-chain-4-beta-lr-0.1-temperature-0.5-0.1-pretrain-chain-16-lean-t-hgail-seed$(seed).zip) \
+	  --out results/starts/MountainToyCar-v1-weak-lean-t.json
 	# Where the entry's time goes (one process, HierGAIL then PPO, nothing else running; results/cost/spread-lean-t/).
 	$(PY) -m sb3_hgail.cost --task MountainToyCar-v1 --timesteps 3e5 --out results/cost/spread-lean-t
 	# Where the discrete car's weaker set fails: from which starts its expert and the weaker-set runs reach the goal.
