@@ -569,7 +569,7 @@ benchmark-reliability: $(STAMP)
 	  --tag=-cost-300k-spread-lean-t-repeat-2
 	$(PY) -m sb3_hgail.benchmark --task MountainToyCar-v1 --seeds 1 --timesteps 3e5 --method hgail --ppo --workers 2 \
 	  --tag=-cost-300k-spread-repeat-3 --hyperparams '{$(V1_T)}'
-	# The entry at the zoo's budget then, 1M steps, 4 seeds (two at a time, then merged): it does not hold there.
+	# The entry at the zoo's budget then, 1M steps, 4 seeds (they ran two at a time; then merged): it does not hold there.
 	for seed in 0 1 2 3; do \
 	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 1e6 \
 	    --tag=-spread-lean-t || exit 1; \

@@ -3,7 +3,7 @@ HierGAIL through the Python API: train on a compound task from the bundled demon
 tensorboard, save, reload and act with the sub-task latent carried from step to step.
 
     python examples/quickstart.py                    # a smoke run, under a minute on one core
-    python examples/quickstart.py --timesteps 500000 # the budget of zoo_configs/hgail.yml
+    python examples/quickstart.py --timesteps 300000 # the discrete car's budget in zoo_configs/hgail.yml
     tensorboard --logdir runs/quickstart
 """
 

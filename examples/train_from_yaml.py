@@ -10,7 +10,7 @@ It writes its own config, ``my.yml``: the repository's toy-car entry with one va
 it. Leave ``--conf-file`` out to train from ``zoo_configs/hgail.yml`` itself.
 
     python examples/train_from_yaml.py                     # a smoke run, well under a minute
-    python examples/train_from_yaml.py --timesteps 500000  # the config's own budget
+    python examples/train_from_yaml.py --timesteps 300000  # the config's own budget
 """
 
 import argparse
@@ -27,7 +27,7 @@ SMOKE_TIMESTEPS = 4_096
 ENV_ID = "MountainToyCar-v1"
 
 parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-parser.add_argument("--timesteps", type=int, default=SMOKE_TIMESTEPS, help="training budget (the config has 1e6)")
+parser.add_argument("--timesteps", type=int, default=SMOKE_TIMESTEPS, help="training budget (the config has 3e5)")
 parser.add_argument("--out", type=Path, default=Path("runs/train_from_yaml"), help="folder for everything written")
 args = parser.parse_args()
 

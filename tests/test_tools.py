@@ -1,6 +1,7 @@
 """The benchmark's results writer, the latent plot and the config loader."""
 
 import json
+import os
 import zipfile
 from pathlib import Path
 
@@ -497,6 +498,9 @@ def test_the_commit_is_marked_dirty_when_the_code_or_the_zoo_config_differs_from
 
     from sb3_hgail.demos import manifest
 
+    for name in ("GIT_DIR", "GIT_WORK_TREE", "GIT_INDEX_FILE"):  # as under a git hook: they would point at this repo
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("GIT_CONFIG_GLOBAL", os.devnull)  # no signing or hooks from the user's config
     for folder in ("sb3_hgail", "zoo_configs", "docs"):
         (tmp_path / folder).mkdir()
         (tmp_path / folder / "file.txt").write_text("as committed")

@@ -7,8 +7,9 @@
 # cars, Fetch, HalfCheetah, Hopper and Walker2d); point an entry elsewhere with `-params demonstrations:"'/path/to/demos'"`
 # (a folder written by imitation.data.serialize.save, docs/demos.md). See docs/zoo.md.
 MountainToyCar-v1:
-  # 300k, the budget that the reliability runs hold at: at 1M steps this setting's training success drifts down after
-  # about 300k on 4 of 4 seeds, and 2 of them end at success 0.28 and 0.39 (docs/benchmarks.md, "The spread on lean T").
+  # 300k, the budget that the reliability runs hold at: at 1M steps this setting's training success drifts down on 4
+  # of 4 seeds (3 after about 300k), and 2 of them end at success 0.28 and 0.39 (docs/benchmarks.md, "The spread on
+  # lean T").
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'
   n_envs: 8

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from sb3_hgail.demos.experts import sha256_file
-from sb3_hgail.paths import CHECKOUT_DIR, DATA_FOLDERS
+from sb3_hgail.paths import CHECKOUT_DIR
 
 MANIFEST_SUFFIX = ".manifest.json"
 VERSIONED_PACKAGES = (
@@ -52,8 +52,9 @@ def package_versions() -> dict[str, str]:
 
 def source_commit() -> str | None:
     """
-    The checkout's git commit, with ``+dirty`` when the package's code or data (the zoo config the benchmark reads, the
-    demonstrations) differ from it; ``None`` outside one.
+    The checkout's git commit, with ``+dirty`` when the package's code or the zoo config that the benchmark reads
+    differ from it; ``None`` outside one. (The demonstrations carry their own checksums in their manifests, and
+    ``make demos`` writes new ones before it records the commit.)
     """
     if not (CHECKOUT_DIR / ".git").exists():  # an installed wheel
         return None
@@ -61,7 +62,7 @@ def source_commit() -> str | None:
     try:
         commit = subprocess.run([*git, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10, check=True)
         changed = subprocess.run(
-            [*git, "status", "--porcelain", "--untracked-files=no", "--", "sb3_hgail", *DATA_FOLDERS],
+            [*git, "status", "--porcelain", "--untracked-files=no", "--", "sb3_hgail", "zoo_configs"],
             capture_output=True,
             text=True,
             timeout=10,
