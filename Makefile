@@ -575,6 +575,12 @@ benchmark-reliability: $(STAMP)
 	    --tag=-spread-lean-t || exit 1; \
 	done
 	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-spread-lean-t
+	# lambda_1 annealed to 0 over those 1M steps ("lin_0.1"), on the two seeds that fail there (side by side; merged).
+	for seed in 2 3; do \
+	  $(PY) -m sb3_hgail.benchmark run --task MountainToyCar-v1 --method hgail --seed $$seed --timesteps 1e6 \
+	    --tag=-spread-lean-t-mi-lin-0.1 --hyperparams '{"mi_coef": "lin_0.1"}' || exit 1; \
+	done
+	$(PY) -m sb3_hgail.benchmark merge --task MountainToyCar-v1 --tag=-spread-lean-t-mi-lin-0.1
 	# From which starts the DQN's weaker set's expert and its lean-T runs reach the goal.
 	$(PY) -m sb3_hgail.start_positions --env MountainToyCar-v1 demos/weak/experts/MountainToyCarFullState-v1-dqn.zip \
 	  $(foreach seed,0 1 2 3 4 5 6 7 8 9,\
